@@ -1,0 +1,174 @@
+"""Triangulation <-> simplex mesh, with dual vertices by tangent planes or center of mass.
+
+    sm = to_simplex(V, F)                         # V (n, 3) float, F (m, 3) int
+    tm = to_triangles(sm.points, sm.corner_verts, sm.face_offsets, sm.lead_face)
+    assert (tm.triangles == F).all()              # when F has no loose vertices
+
+Geometry and topology are separate: build a :class:`DualTopology` once and call
+:func:`simplex_points` / :func:`triangulation_points` for each new geometry (the
+paper's cycles TM1 -> SM1 -> TM2 -> … reuse one topology).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .dual_topology import DualTopology
+from .errors import MeshError, refuse_if
+from .geometry import circumradius, norm, normalize, vertex_normals
+from .tangent_planes import DEFAULT_W, normalized_weights, tangent_plane_points
+
+TANGENT_PLANES = "tangent_planes"
+CENTER_OF_MASS = "center_of_mass"
+METHODS = (TANGENT_PLANES, CENTER_OF_MASS)
+
+
+@dataclass(frozen=True)
+class SimplexMesh:
+    """A simplex mesh and its link to the triangulation it came from.
+
+    points: (S, 3) float64; vertex i < T is the dual of triangle i, then boundary
+    midpoints, then boundary corners (see :mod:`.dual_topology`).
+    corner_verts, face_offsets: polygon faces (CSR); face j is the dual of vertex j.
+    lead_face: (S,) int64, for triangle vertices the face the triangle starts with, else -1.
+    source_vertex: (N,) input vertex of each face. dropped_vertices: loose inputs left out.
+    """
+
+    points: np.ndarray
+    corner_verts: np.ndarray
+    face_offsets: np.ndarray
+    lead_face: np.ndarray
+    source_vertex: np.ndarray
+    dropped_vertices: int
+    topology: DualTopology
+
+
+@dataclass(frozen=True)
+class Triangulation:
+    """A triangulation and its link to the simplex mesh it came from.
+
+    vertices: (N, 3) float64, vertex j is the dual of simplex face j.
+    triangles: (T, 3) int64; source_vertex: (T,) the simplex vertex of each triangle.
+    dropped_vertices: loose simplex vertices left out.
+    """
+
+    vertices: np.ndarray
+    triangles: np.ndarray
+    source_vertex: np.ndarray
+    dropped_vertices: int
+    topology: DualTopology
+
+
+def check_points(points, n_expected, what):
+    """Return ``points`` as (n, 3) float64; refuses bad shapes and non-finite coordinates."""
+    P = np.asarray(points, dtype=np.float64)
+    if P.ndim != 2 or P.shape[1] != 3 or P.shape[0] < n_expected:
+        raise MeshError("bad_points", f"expected ({n_expected}, 3) {what} coordinates, got {P.shape}")
+    refuse_if(~np.isfinite(P).all(axis=1), "non_finite", f"{what} with NaN or infinite coordinates")
+    return P
+
+
+def check_method(method, w):
+    if method not in METHODS:
+        raise MeshError("bad_method", f"unknown method {method!r}; expected one of {', '.join(METHODS)}")
+    if not (np.isfinite(w) and w >= 0):
+        raise MeshError("bad_w", f"w must be a finite number >= 0, got {w!r}")
+
+
+def simplex_points(V, topology, method=TANGENT_PLANES, w=DEFAULT_W):
+    """Positions (S, 3) of the simplex vertices dual to triangulation vertices V (N, 3)."""
+    check_method(method, w)
+    F = topology.triangles
+    edges = topology.boundary_edges
+    P = np.empty((topology.n_simplex_vertices, 3))
+    P[topology.corner_vertex] = V[topology.boundary_vertices]
+    if method == CENTER_OF_MASS:
+        P[topology.triangle_vertex] = V[F].mean(axis=1)
+        P[topology.midpoint_vertex] = V[edges].mean(axis=1)
+        return P
+    normals, area = vertex_normals(V, F, V.shape[0])
+    for target, face in ((topology.triangle_vertex, F), (topology.midpoint_vertex, edges)):
+        if face.size:
+            alpha = normalized_weights(area[face])                      # eq. 22
+            P[target] = tangent_plane_points(V[face], normals[face], alpha, w)
+    return P
+
+
+def simplex_normals_and_radii(P, topology):
+    """Unit normal (S, 3) and circle radius (S,) at simplex vertices, from their 3 neighbours.
+
+    Rows without neighbours (boundary corners) get a zero normal and radius 0.
+    """
+    nb = topology.neighbours
+    has = nb[:, 0] >= 0
+    a, b, c = (P[nb[has, k]] for k in range(3))
+    normals = np.zeros_like(P)
+    radii = np.zeros(P.shape[0])
+    normals[has] = normalize(np.cross(b - a, c - a))
+    radii[has] = circumradius(a, b, c)
+    return normals, radii, has
+
+
+def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W):
+    """Positions (N, 3) of the triangulation vertices dual to simplex points P (S, 3)."""
+    check_method(method, w)
+    V = np.empty((topology.n_vertices, 3))
+    V[topology.boundary_vertices] = P[topology.corner_vertex]
+    interior = topology.interior_vertices
+    offsets = topology.face_offsets
+    sizes = offsets[1:] - offsets[:-1]
+    if method == TANGENT_PLANES:
+        normals, radii, has = simplex_normals_and_radii(P, topology)
+        # A near-degenerate neighbour triangle has a huge circumradius but an unreliable
+        # normal: cap the radius at the triangle's longest edge (eq. 23 weights r^2).
+        nb = topology.neighbours[has]
+        longest = np.max(norm(P[nb] - P[np.roll(nb, 1, axis=1)]), axis=1)
+        radii[has] = np.minimum(radii[has], longest)
+    for L in np.unique(sizes[interior]):
+        faces = interior[sizes[interior] == L]
+        corners = topology.face_corner_verts[offsets[faces][:, None] + np.arange(L)]
+        if method == CENTER_OF_MASS:
+            V[faces] = P[corners].mean(axis=1)
+        else:
+            alpha = normalized_weights(radii[corners] ** 2)              # eq. 23
+            V[faces] = tangent_plane_points(P[corners], normals[corners], alpha, w)
+    return V
+
+
+def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W):
+    """Triangulation -> simplex mesh (paper section 3).
+
+    vertices: (n, 3) float; triangles: (m, 3) int, counter-clockwise, manifold.
+    Raises :class:`MeshError` naming the problem and the offending elements.
+    """
+    check_method(method, w)
+    F = np.asarray(triangles)
+    V = np.asarray(vertices, dtype=np.float64)
+    topology = DualTopology.from_triangles(F, n_vertices=V.shape[0] if V.ndim == 2 else None)
+    V = check_points(V, int(F.max()) + 1, "vertices")[topology.source_vertex]
+    P = simplex_points(V, topology, method, w)
+    lead = np.full(topology.n_simplex_vertices, -1, dtype=np.int64)
+    lead[topology.triangle_vertex] = topology.lead_face
+    return SimplexMesh(P, topology.face_corner_verts, topology.face_offsets, lead,
+                       topology.source_vertex, topology.dropped_vertices, topology)
+
+
+def to_triangles(points, corner_verts, face_offsets, lead_face=None,
+                 method=TANGENT_PLANES, w=DEFAULT_W):
+    """Simplex mesh -> triangulation (paper section 4).
+
+    points: (S, 3) float; corner_verts (k,), face_offsets (f+1,) polygon faces.
+    lead_face: optional (S,) from :func:`to_simplex`, to restore each triangle's first corner.
+    Raises :class:`MeshError` naming the problem and the offending elements.
+    """
+    check_method(method, w)
+    P = np.asarray(points, dtype=np.float64)
+    if P.ndim != 2:
+        raise MeshError("bad_points", f"expected (n, 3) points, got shape {P.shape}")
+    topology = DualTopology.from_simplex(corner_verts, face_offsets, P.shape[0], lead_face)
+    used = np.zeros(P.shape[0], dtype=bool)
+    used[topology.face_corner_verts] = True
+    P = check_points(np.where(used[:, None], P, 0.0), P.shape[0], "points")
+    V = triangulation_points(P, topology, method, w)
+    return Triangulation(V, topology.triangles, topology.triangle_vertex,
+                         topology.dropped_vertices, topology)

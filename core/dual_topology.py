@@ -1,0 +1,245 @@
+"""The connectivity shared by a triangulation and its dual simplex mesh.
+
+Index correspondence (always):
+    simplex vertex ``triangle_vertex[i]`` <-> triangle ``i``
+    simplex face ``j``                   <-> triangulation vertex ``j``
+
+Boundary convention ("keep boundaries", as Blender's Dual Mesh node): an open
+triangulation's simplex mesh gets two kinds of helper vertices, numbered after the
+triangle vertices:
+
+* a *midpoint* for every boundary edge ``(a, b)``, neighbour of that edge's triangle
+  and of the corners of ``a`` and ``b`` (3 neighbours, like every simplex vertex);
+* a *corner* for every boundary vertex ``v``, sitting on ``v`` itself (2 neighbours).
+
+The face of boundary vertex ``v`` is ``[corner(v), midpoint(e_out), t_1 … t_k,
+midpoint(e_in)]``; its boundary edges alternate corner–midpoint. A simplex mesh whose
+boundary does not follow this pattern is refused (``not_3_connected``). Going back,
+a boundary triangulation vertex is its corner's position, so borders survive any
+number of round trips exactly; helpers never become triangles.
+
+A triangle's corner order is not a function of simplex topology, so
+``lead_face[i]`` remembers which face triangle ``i`` starts with; without it the
+triangle starts at its smallest face index.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import MeshError, refuse_if
+from .topology import check_polygons, face_offsets_of_triangles, half_edges, vertex_rings
+
+
+@dataclass(frozen=True)
+class DualTopology:
+    """Both meshes of a dual pair (T triangles, N triangulation vertices, S simplex vertices).
+
+    triangles: (T, 3) int64, counter-clockwise, into the N triangulation vertices.
+    face_corner_verts, face_offsets: the N simplex faces (CSR, counter-clockwise).
+    triangle_vertex: (T,) simplex vertex of each triangle.
+    boundary_edges: (B, 2) directed as in their triangle; midpoint_vertex: (B,) simplex ids.
+    boundary_vertices: (C,) triangulation vertex ids; corner_vertex: (C,) simplex ids.
+    neighbours: (S, 3) simplex vertex neighbours, counter-clockwise; for the simplex vertex
+        of triangle (v0, v1, v2) the neighbours across edges v0v1, v1v2, v2v0; for a
+        midpoint (triangle, corner(a), corner(b)); -1 rows for corners and loose vertices.
+    n_simplex_vertices: S. lead_face: (T,) the face each triangle starts with.
+    source_vertex: (N,) index of each triangulation vertex in the caller's input.
+    dropped_vertices: loose input vertices (in no face) left out.
+    """
+
+    triangles: np.ndarray
+    face_corner_verts: np.ndarray
+    face_offsets: np.ndarray
+    triangle_vertex: np.ndarray
+    boundary_edges: np.ndarray
+    midpoint_vertex: np.ndarray
+    boundary_vertices: np.ndarray
+    corner_vertex: np.ndarray
+    neighbours: np.ndarray
+    n_simplex_vertices: int
+    source_vertex: np.ndarray
+    dropped_vertices: int
+
+    @property
+    def n_triangles(self):
+        return self.triangles.shape[0]
+
+    @property
+    def n_vertices(self):
+        return self.face_offsets.size - 1
+
+    @property
+    def lead_face(self):
+        return self.triangles[:, 0]
+
+    @property
+    def interior_vertices(self):
+        """(N - C,) triangulation vertices not on a boundary, ascending."""
+        mask = np.ones(self.n_vertices, dtype=bool)
+        mask[self.boundary_vertices] = False
+        return np.flatnonzero(mask)
+
+    @classmethod
+    def from_triangles(cls, triangles, n_vertices=None):
+        """Validate a triangulation (m, 3) and build its dual.
+
+        Refuses with :class:`MeshError` (indices in the caller's numbering): bad indices,
+        triangles repeating a vertex, non-manifold edges or vertices, inconsistent
+        orientation. Loose vertices are dropped; the rest keep their order.
+        """
+        F = np.asarray(triangles)
+        if F.ndim != 2 or F.shape[1] != 3 or F.shape[0] == 0 or not np.issubdtype(F.dtype, np.integer):
+            raise MeshError("not_triangles", "expected a non-empty (m, 3) integer triangle array",
+                            (), "FACE")
+        m = F.shape[0]
+        n = int(F.max()) + 1 if n_vertices is None else int(n_vertices)
+        offsets = face_offsets_of_triangles(m)
+        corner_verts, _ = check_polygons(F.ravel(), offsets, n)
+        he = half_edges(corner_verts, offsets, n)
+        rings = vertex_rings(corner_verts, he, n)
+
+        used = rings.valence > 0
+        source_vertex = np.flatnonzero(used)
+        compact = np.cumsum(used) - 1
+        cv = compact[corner_verts]
+        valence = rings.valence[used]
+        is_boundary = rings.is_boundary[used]
+        ring = rings.ring  # grouped by vertex; loose vertices own no slots
+        ring_offsets = np.concatenate([[0], np.cumsum(valence)])
+        N = source_vertex.size
+
+        boundary_corners = np.flatnonzero(he.twin < 0)
+        B = boundary_corners.size
+        boundary_vertices = np.flatnonzero(is_boundary)
+        C = boundary_vertices.size
+        midpoint_vertex = m + np.arange(B, dtype=np.int64)
+        corner_vertex = m + B + np.arange(C, dtype=np.int64)
+        midpoint_of_corner = np.full(3 * m, -1, dtype=np.int64)
+        midpoint_of_corner[boundary_corners] = midpoint_vertex
+        corner_of_vertex = np.full(N, -1, dtype=np.int64)
+        corner_of_vertex[boundary_vertices] = corner_vertex
+
+        # Faces: a closed ring as is; a boundary ring framed by corner and midpoints.
+        extra = 3 * is_boundary
+        face_offsets = np.concatenate([[0], np.cumsum(valence + extra)])
+        faces = np.empty(face_offsets[-1], dtype=np.int64)
+        vertex_of_slot = np.repeat(np.arange(N, dtype=np.int64), valence)
+        slot_in_ring = np.arange(ring.size, dtype=np.int64) - ring_offsets[vertex_of_slot]
+        shift = np.where(is_boundary, 2, 0)
+        faces[face_offsets[vertex_of_slot] + shift[vertex_of_slot] + slot_in_ring] = ring // 3
+        bstart = face_offsets[boundary_vertices]
+        first_corner = ring[ring_offsets[boundary_vertices]]
+        last_corner = ring[ring_offsets[boundary_vertices + 1] - 1]
+        faces[bstart] = corner_vertex
+        faces[bstart + 1] = midpoint_of_corner[first_corner]
+        faces[face_offsets[boundary_vertices + 1] - 1] = midpoint_of_corner[he.prev_corner[last_corner]]
+
+        S = m + B + C
+        neighbours = np.full((S, 3), -1, dtype=np.int64)
+        across = np.where(he.twin >= 0, he.twin // 3, midpoint_of_corner)
+        neighbours[:m] = across.reshape(m, 3)
+        bt = boundary_corners // 3
+        neighbours[m:m + B, 0] = bt
+        neighbours[m:m + B, 1] = corner_of_vertex[cv[boundary_corners]]
+        neighbours[m:m + B, 2] = corner_of_vertex[cv[he.next_corner[boundary_corners]]]
+
+        return cls(
+            triangles=cv.reshape(m, 3),
+            face_corner_verts=faces,
+            face_offsets=face_offsets,
+            triangle_vertex=np.arange(m, dtype=np.int64),
+            boundary_edges=np.stack([cv[boundary_corners], cv[he.next_corner[boundary_corners]]], 1),
+            midpoint_vertex=midpoint_vertex,
+            boundary_vertices=boundary_vertices,
+            corner_vertex=corner_vertex,
+            neighbours=neighbours,
+            n_simplex_vertices=S,
+            source_vertex=source_vertex,
+            dropped_vertices=int(n - N),
+        )
+
+    @classmethod
+    def from_simplex(cls, corner_verts, face_offsets, n_points, lead_face=None):
+        """Validate a simplex mesh (polygon CSR over ``n_points`` vertices) and build its dual.
+
+        Every vertex must have 3 neighbours, except the boundary corners of the
+        convention above; ``lead_face`` (n_points,) optional, entries that are not one
+        of the vertex's faces are ignored. Loose points are left out (counted).
+        Refuses with :class:`MeshError`: everything :meth:`from_triangles` refuses, plus
+        ``not_3_connected`` and ``bad_boundary``.
+        """
+        cv, offsets = check_polygons(corner_verts, face_offsets, int(n_points))
+        S = int(n_points)
+        N = offsets.size - 1
+        if N == 0:
+            raise MeshError("empty", "the simplex mesh has no faces", (), "FACE")
+        he = half_edges(cv, offsets, S)
+        rings = vertex_rings(cv, he, S)
+        valence, is_boundary = rings.valence, rings.is_boundary
+        is_interior = (valence == 3) & ~is_boundary
+        is_midpoint = (valence == 2) & is_boundary
+        is_corner = (valence == 1) & is_boundary
+        refuse_if((valence > 0) & ~(is_interior | is_midpoint | is_corner), "not_3_connected",
+                  "vertices without exactly 3 neighbours (simplex meshes need 3, "
+                  "boundary corners 2)", "VERT")
+        bc = np.flatnonzero(he.twin < 0)
+        u, v = cv[bc], cv[he.next_corner[bc]]
+        alternate = is_corner[u] != is_corner[v]
+        refuse_if(np.unique(np.concatenate([u[~alternate], v[~alternate]])), "bad_boundary",
+                  "boundary vertices that do not alternate corner and midpoint", "VERT")
+        corners_per_face = np.bincount(he.face_of_corner[is_corner[cv]], minlength=N)
+        refuse_if(corners_per_face > 1, "bad_boundary",
+                  "faces with more than one boundary corner", "FACE")
+
+        def ring_of(vertices, size):
+            start = rings.offsets[vertices]
+            return rings.ring[start[:, None] + np.arange(size)]
+
+        triangle_vertex = np.flatnonzero(is_interior)
+        T = triangle_vertex.size
+        if T == 0:
+            raise MeshError("empty", "the simplex mesh has no vertex with 3 faces", (), "VERT")
+        tri_corners = ring_of(triangle_vertex, 3)  # (T, 3) counter-clockwise
+        tri_faces = he.face_of_corner[tri_corners]
+        lead = tri_faces.argmin(axis=1)
+        if lead_face is not None:
+            wanted = np.asarray(lead_face, dtype=np.int64).ravel()
+            if wanted.size == S:
+                hit = tri_faces == wanted[triangle_vertex][:, None]
+                lead = np.where(hit.any(axis=1), hit.argmax(axis=1), lead)
+        roll = (lead[:, None] + np.arange(3)) % 3
+        tri_corners = np.take_along_axis(tri_corners, roll, axis=1)
+        triangles = he.face_of_corner[tri_corners]
+
+        neighbours = np.full((S, 3), -1, dtype=np.int64)
+        neighbours[triangle_vertex] = cv[he.prev_corner[tri_corners]]
+        midpoint_vertex = np.flatnonzero(is_midpoint)
+        mid_ring = ring_of(midpoint_vertex, 2)  # (B, 2): chain of its two faces
+        neighbours[midpoint_vertex, 0] = cv[he.next_corner[mid_ring[:, 1]]]
+        neighbours[midpoint_vertex, 1] = cv[he.prev_corner[mid_ring[:, 1]]]
+        neighbours[midpoint_vertex, 2] = cv[he.next_corner[mid_ring[:, 0]]]
+
+        corner_vertex_all = np.flatnonzero(is_corner)
+        face_of_corner_vertex = he.face_of_corner[rings.ring[rings.offsets[corner_vertex_all]]]
+        order = np.argsort(face_of_corner_vertex)
+        boundary_vertices = face_of_corner_vertex[order]
+        corner_vertex = corner_vertex_all[order]
+        face_of_helper = np.full(S, -1, dtype=np.int64)
+        face_of_helper[corner_vertex] = boundary_vertices
+        boundary_edges = face_of_helper[neighbours[midpoint_vertex, 1:]]
+
+        return cls(
+            triangles=triangles,
+            face_corner_verts=cv,
+            face_offsets=offsets,
+            triangle_vertex=triangle_vertex,
+            boundary_edges=boundary_edges.reshape(-1, 2),
+            midpoint_vertex=midpoint_vertex,
+            boundary_vertices=boundary_vertices,
+            corner_vertex=corner_vertex,
+            neighbours=neighbours,
+            n_simplex_vertices=S,
+            source_vertex=np.arange(N, dtype=np.int64),
+            dropped_vertices=int(np.count_nonzero(valence == 0)),
+        )

@@ -1,0 +1,42 @@
+"""Meshes generated in numpy for tests that must run without ../shared or Blender."""
+
+import numpy as np
+
+
+def icosphere(level):
+    """Unit icosphere: (n, 3) vertices, (20 * 4**level, 3) counter-clockwise triangles."""
+    t = (1.0 + 5 ** 0.5) / 2.0
+    V = np.array([[-1, t, 0], [1, t, 0], [-1, -t, 0], [1, -t, 0], [0, -1, t], [0, 1, t],
+                  [0, -1, -t], [0, 1, -t], [t, 0, -1], [t, 0, 1], [-t, 0, -1], [-t, 0, 1]], float)
+    F = np.array([[0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9],
+                  [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2],
+                  [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5], [2, 4, 11], [6, 2, 10],
+                  [8, 6, 7], [9, 8, 1]])
+    for _ in range(level):
+        edges = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+        unique, inverse = np.unique(edges, axis=0, return_inverse=True)
+        mid = V.shape[0] + inverse.reshape(3, -1).T            # (m, 3): edges 01, 12, 20
+        V = np.concatenate([V, V[unique].mean(axis=1)])
+        a, b, c = F.T
+        ab, bc, ca = mid.T
+        F = np.concatenate([np.stack(x, 1) for x in
+                            ([a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca])])
+    return V / np.linalg.norm(V, axis=1, keepdims=True), F
+
+
+def torus_grid(nu, nv, R=1.0, r=0.35, closed_v=True):
+    """Torus (or, with ``closed_v=False``, an open tube) triangulated from an nu x nv grid."""
+    rows = nv if closed_v else nv + 1
+    u, v = np.meshgrid(np.arange(nu) * 2 * np.pi / nu, np.arange(rows) * 2 * np.pi / nv, indexing="ij")
+    V = np.stack([(R + r * np.cos(v)) * np.cos(u), (R + r * np.cos(v)) * np.sin(u), r * np.sin(v)], -1)
+    idx = np.arange(nu * rows).reshape(nu, rows)
+    i0 = idx
+    i1 = np.roll(idx, -1, axis=0)
+    if closed_v:
+        j0, j1 = i0, np.roll(i0, -1, axis=1)
+        k1 = np.roll(i1, -1, axis=1)
+        a, b, c, d = i0, i1, k1, j1
+    else:
+        a, b, c, d = i0[:, :-1], i1[:, :-1], i1[:, 1:], i0[:, 1:]
+    F = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3), np.stack([a, c, d], -1).reshape(-1, 3)])
+    return V.reshape(-1, 3), F
