@@ -15,8 +15,9 @@ import numpy as np
 
 from .dual_topology import DualTopology
 from .errors import MeshError, refuse_if
-from .geometry import circumradius, norm, normalize, vertex_normals
-from .tangent_planes import DEFAULT_W, normalized_weights, tangent_plane_points
+from .geometry import circumradius, norm, normalize, scatter_sum, vertex_normals
+from .tangent_planes import (DEFAULT_SHARPEN, DEFAULT_W, normalized_weights, tangent_plane_points,
+                             tangential_sharpening)
 
 TANGENT_PLANES = "tangent_planes"
 CENTER_OF_MASS = "center_of_mass"
@@ -109,30 +110,50 @@ def simplex_normals_and_radii(P, topology):
     return normals, radii, has
 
 
-def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W):
-    """Positions (N, 3) of the triangulation vertices dual to simplex points P (S, 3)."""
+def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN):
+    """Positions (N, 3) of the triangulation vertices dual to simplex points P (S, 3).
+
+    ``sharpen`` (tangent planes only) undoes the cycle's tangential smoothing, see
+    :func:`.tangent_planes.tangential_sharpening`; 0 gives the paper's method.
+    """
     check_method(method, w)
     V = np.empty((topology.n_vertices, 3))
     V[topology.boundary_vertices] = P[topology.corner_vertex]
     interior = topology.interior_vertices
     offsets = topology.face_offsets
     sizes = offsets[1:] - offsets[:-1]
-    if method == TANGENT_PLANES:
-        normals, radii, has = simplex_normals_and_radii(P, topology)
-        # A near-degenerate neighbour triangle has a huge circumradius but an unreliable
-        # normal: cap the radius at the triangle's longest edge (eq. 23 weights r^2).
-        nb = topology.neighbours[has]
-        longest = np.max(norm(P[nb] - P[np.roll(nb, 1, axis=1)]), axis=1)
-        radii[has] = np.minimum(radii[has], longest)
+    groups = []
     for L in np.unique(sizes[interior]):
         faces = interior[sizes[interior] == L]
-        corners = topology.face_corner_verts[offsets[faces][:, None] + np.arange(L)]
-        if method == CENTER_OF_MASS:
+        groups.append((faces, topology.face_corner_verts[offsets[faces][:, None] + np.arange(L)]))
+    if method == CENTER_OF_MASS:
+        for faces, corners in groups:
             V[faces] = P[corners].mean(axis=1)
-        else:
-            alpha = normalized_weights(radii[corners] ** 2)              # eq. 23
-            V[faces] = tangent_plane_points(P[corners], normals[corners], alpha, w)
+        return V
+    normals, radii, has = simplex_normals_and_radii(P, topology)
+    # A near-degenerate neighbour triangle has a huge circumradius but an unreliable
+    # normal: cap the radius at the triangle's longest edge (eq. 23 weights r^2).
+    nb = topology.neighbours[has]
+    radii[has] = np.minimum(radii[has], np.max(norm(P[nb] - P[np.roll(nb, 1, axis=1)]), axis=1))
+    alphas = [normalized_weights(radii[corners] ** 2) for _, corners in groups]     # eq. 23
+    shift = np.zeros((topology.n_vertices, 3))
+    if sharpen:
+        centroid = face_centroids(P, topology)
+        face_normal = np.zeros_like(centroid)
+        for (faces, corners), alpha in zip(groups, alphas):
+            face_normal[faces] = normalize(np.einsum("fl,fli->fi", alpha, normals[corners]))
+        shift = tangential_sharpening(centroid, face_normal, topology.edges, sharpen)
+    for (faces, corners), alpha in zip(groups, alphas):
+        V[faces] = tangent_plane_points(P[corners], normals[corners], alpha, w,
+                                        center_shift=shift[faces])
     return V
+
+
+def face_centroids(P, topology):
+    """(N, 3) mean of each simplex face's vertices."""
+    sizes = np.diff(topology.face_offsets)
+    face = np.repeat(np.arange(sizes.size), sizes)
+    return scatter_sum(face, P[topology.face_corner_verts], sizes.size) / sizes[:, None]
 
 
 def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W):
@@ -154,7 +175,7 @@ def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W):
 
 
 def to_triangles(points, corner_verts, face_offsets, lead_face=None,
-                 method=TANGENT_PLANES, w=DEFAULT_W):
+                 method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN):
     """Simplex mesh -> triangulation (paper section 4).
 
     points: (S, 3) float; corner_verts (k,), face_offsets (f+1,) polygon faces.
@@ -169,6 +190,6 @@ def to_triangles(points, corner_verts, face_offsets, lead_face=None,
     used = np.zeros(P.shape[0], dtype=bool)
     used[topology.face_corner_verts] = True
     P = check_points(np.where(used[:, None], P, 0.0), P.shape[0], "points")
-    V = triangulation_points(P, topology, method, w)
+    V = triangulation_points(P, topology, method, w, sharpen)
     return Triangulation(V, topology.triangles, topology.triangle_vertex,
                          topology.dropped_vertices, topology)

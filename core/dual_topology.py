@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import MeshError, refuse_if
-from .topology import check_polygons, face_offsets_of_triangles, half_edges, vertex_rings
+from .topology import check_polygons, face_offsets_of_triangles, half_edges, unique_edges, vertex_rings
 
 
 @dataclass(frozen=True)
@@ -43,6 +43,7 @@ class DualTopology:
     neighbours: (S, 3) simplex vertex neighbours, counter-clockwise; for the simplex vertex
         of triangle (v0, v1, v2) the neighbours across edges v0v1, v1v2, v2v0; for a
         midpoint (triangle, corner(a), corner(b)); -1 rows for corners and loose vertices.
+    edges: (E, 2) the triangulation's edges, ``edges[:,0] < edges[:,1]``.
     n_simplex_vertices: S. lead_face: (T,) the face each triangle starts with.
     source_vertex: (N,) index of each triangulation vertex in the caller's input.
     dropped_vertices: loose input vertices (in no face) left out.
@@ -57,6 +58,7 @@ class DualTopology:
     boundary_vertices: np.ndarray
     corner_vertex: np.ndarray
     neighbours: np.ndarray
+    edges: np.ndarray
     n_simplex_vertices: int
     source_vertex: np.ndarray
     dropped_vertices: int
@@ -154,6 +156,7 @@ class DualTopology:
             boundary_vertices=boundary_vertices,
             corner_vertex=corner_vertex,
             neighbours=neighbours,
+            edges=compact[he.edges],
             n_simplex_vertices=S,
             source_vertex=source_vertex,
             dropped_vertices=int(n - N),
@@ -239,6 +242,7 @@ class DualTopology:
             boundary_vertices=boundary_vertices,
             corner_vertex=corner_vertex,
             neighbours=neighbours,
+            edges=unique_edges(triangles, N),
             n_simplex_vertices=S,
             source_vertex=np.arange(N, dtype=np.int64),
             dropped_vertices=int(np.count_nonzero(valence == 0)),

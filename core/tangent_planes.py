@@ -72,11 +72,14 @@ def solve_spd3(M, g):
     return x / det[:, None]
 
 
-def tangent_plane_points(points, normals, alpha, w=DEFAULT_W, kappa_range=(KAPPA_MIN, KAPPA_MAX)):
+def tangent_plane_points(points, normals, alpha, w=DEFAULT_W, kappa_range=(KAPPA_MIN, KAPPA_MAX),
+                         center_shift=None):
     """Dual vertices of f faces with L corners each (eq. 6 with beta from eq. 19).
 
     points, normals: (f, L, 3) corner positions and unit (or zero: plane ignored) normals.
     alpha: (f, L) plane weights summing to 1 per face. w: the paper's w for triangles.
+    center_shift: optional (f, 3) displacement of the point term's center from the
+        centroid (see :func:`tangential_sharpening`); the bound on |q - c| grows by it.
     Returns (f, 3) float64, always finite.
     """
     L = points.shape[1]
@@ -86,6 +89,8 @@ def tangent_plane_points(points, normals, alpha, w=DEFAULT_W, kappa_range=(KAPPA
     M = np.einsum("fl,fli,flj->fij", alpha, normals, normals)
     M[:, [0, 1, 2], [0, 1, 2]] += kappa[:, None]
     g = np.einsum("fl,fli->fi", alpha * o, normals)
+    if center_shift is not None:
+        g += kappa[:, None] * center_shift
     return centroid + solve_spd3(M, g)
 
 
@@ -95,3 +100,35 @@ def normalized_weights(raw):
     uniform = np.full_like(raw, 1.0 / raw.shape[1])
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(total > 0, raw / total, uniform)
+
+
+DEFAULT_SHARPEN = 2.0 / 3.0
+
+
+def tangential_sharpening(centroids, normals, edges, sharpen=DEFAULT_SHARPEN):
+    """Tangential correction (N, 3) of face centroids for the simplex -> triangulation step.
+
+    Beyond the paper. A round trip places each triangulation vertex at the centroid of
+    its ring of triangle centers, which tangentially is V + (2/3) Lap(V) with Lap the
+    umbrella Laplacian (x_j minus the mean of its neighbours): the cycle is a Laplacian
+    smoothing, and on irregular fans it slides vertices by edge lengths, which the
+    tangent planes (normal direction only) cannot undo. Inverting it to first order
+    gives V ~ c + (2/3) Lap(c), computable from the faces' centroids ``c``.
+
+    Per cycle a tangential mode of Laplacian eigenvalue l in [0, 2] is then scaled by
+    (1 - 2l/3)(1 + s l); s = 2/3 is the largest s for which that never exceeds 1, so
+    repeated cycles stay contractive. Only the tangential part is used (projected out
+    along ``normals``), the normal part being the planes' job.
+
+    centroids: (N, 3); normals: (N, 3) unit or zero; edges: (E, 2) vertex pairs.
+    """
+    n = centroids.shape[0]
+    degree = np.bincount(edges.ravel(), minlength=n).astype(np.float64)
+    neighbour_sum = np.zeros_like(centroids)
+    for a, b in ((0, 1), (1, 0)):
+        for k in range(3):
+            neighbour_sum[:, k] += np.bincount(edges[:, a], weights=centroids[edges[:, b], k], minlength=n)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        laplacian = np.where(degree[:, None] > 0, centroids - neighbour_sum / degree[:, None], 0.0)
+    tangential = laplacian - np.einsum("ij,ij->i", laplacian, normals)[:, None] * normals
+    return sharpen * tangential

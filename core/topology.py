@@ -176,3 +176,11 @@ def vertex_rings(corner_verts, he, n_vertices):
     ring = np.empty(k, dtype=np.int64)
     ring[offsets[corner_verts] + rank] = np.arange(k, dtype=np.int64)
     return VertexRings(ring, offsets, valence, is_boundary)
+
+
+def unique_edges(triangles, n_vertices):
+    """(E, 2) int64 undirected edges of (m, 3) triangles, ``[:,0] < [:,1]``, sorted."""
+    a = triangles.ravel()
+    b = np.roll(triangles, -1, axis=1).ravel()
+    key = np.unique(np.minimum(a, b) * np.int64(n_vertices) + np.maximum(a, b))
+    return np.stack([key // n_vertices, key % n_vertices], axis=1)
