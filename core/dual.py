@@ -15,7 +15,7 @@ import numpy as np
 
 from .dual_topology import DualTopology
 from .errors import MeshError, refuse_if
-from .geometry import circumradius, norm, normalize, scatter_sum, vertex_normals
+from .geometry import circumradius, cross, norm, normalize, scatter_sum, vertex_normals
 from .tangent_planes import (DEFAULT_SHARPEN, DEFAULT_W, normalized_weights, tangent_plane_points,
                              tangential_sharpening)
 
@@ -79,35 +79,56 @@ def check_method(method, w):
 def simplex_points(V, topology, method=TANGENT_PLANES, w=DEFAULT_W):
     """Positions (S, 3) of the simplex vertices dual to triangulation vertices V (N, 3)."""
     check_method(method, w)
-    F = topology.triangles
-    edges = topology.boundary_edges
-    P = np.empty((topology.n_simplex_vertices, 3))
-    P[topology.corner_vertex] = V[topology.boundary_vertices]
+    Vt = np.ascontiguousarray(V.T)
+    P = np.empty((3, topology.n_simplex_vertices))
+    P[:, topology.corner_vertex] = Vt[:, topology.boundary_vertices]
+    faces = ((topology.triangle_vertex, topology.triangles),
+             (topology.midpoint_vertex, topology.boundary_edges))
     if method == CENTER_OF_MASS:
-        P[topology.triangle_vertex] = V[F].mean(axis=1)
-        P[topology.midpoint_vertex] = V[edges].mean(axis=1)
-        return P
-    normals, area = vertex_normals(V, F, V.shape[0])
-    for target, face in ((topology.triangle_vertex, F), (topology.midpoint_vertex, edges)):
+        for target, face in faces:
+            P[:, target] = Vt[:, face.T].mean(axis=1)
+        return P.T
+    normals, area = vertex_normals(Vt, topology.triangles, Vt.shape[1])
+    for target, face in faces:
         if face.size:
-            alpha = normalized_weights(area[face])                      # eq. 22
-            P[target] = tangent_plane_points(V[face], normals[face], alpha, w)
-    return P
+            corners = face.T                                            # (L, f)
+            alpha = normalized_weights(area[corners])                   # eq. 22
+            P[:, target] = tangent_plane_points(Vt[:, corners], normals[:, corners], alpha, w).T
+    return P.T
 
 
-def simplex_normals_and_radii(P, topology):
-    """Unit normal (S, 3) and circle radius (S,) at simplex vertices, from their 3 neighbours.
+def simplex_normals_and_radii(Pt, topology):
+    """Unit normal (3, S) and circle radius (S,) at simplex vertices, from their 3 neighbours.
 
-    Rows without neighbours (boundary corners) get a zero normal and radius 0.
+    Pt: (3, S). Rows without neighbours (boundary corners) get a zero normal and radius 0.
+    A near-degenerate neighbour triangle has a huge circumradius but an unreliable normal,
+    so the radius is capped at the triangle's longest edge (eq. 23 weights by r^2).
     """
     nb = topology.neighbours
     has = nb[:, 0] >= 0
-    a, b, c = (P[nb[has, k]] for k in range(3))
-    normals = np.zeros_like(P)
-    radii = np.zeros(P.shape[0])
-    normals[has] = normalize(np.cross(b - a, c - a))
-    radii[has] = circumradius(a, b, c)
-    return normals, radii, has
+    a, b, c = (Pt[:, nb[has, k]] for k in range(3))
+    normals = np.zeros_like(Pt)
+    radii = np.zeros(Pt.shape[1])
+    normals[:, has] = normalize(cross(b - a, c - a))
+    longest = np.maximum(np.maximum(norm(b - a), norm(c - b)), norm(a - c))
+    radii[has] = np.minimum(circumradius(a, b, c), longest)
+    return normals, radii
+
+
+def face_groups(topology, faces):
+    """Split ``faces`` by size: [(faces of size L, (L, f_L) corner vertex ids), …]."""
+    offsets = topology.face_offsets
+    sizes = offsets[faces + 1] - offsets[faces]
+    return [(faces[sizes == L],
+             topology.face_corner_verts[offsets[faces[sizes == L]][None, :] + np.arange(L)[:, None]])
+            for L in np.unique(sizes)]
+
+
+def face_centroids(Pt, topology):
+    """(3, N) mean of each simplex face's vertices; Pt (3, S)."""
+    sizes = np.diff(topology.face_offsets)
+    face = np.repeat(np.arange(sizes.size), sizes)
+    return scatter_sum(face, Pt[:, topology.face_corner_verts], sizes.size) / sizes
 
 
 def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN):
@@ -117,43 +138,26 @@ def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpe
     :func:`.tangent_planes.tangential_sharpening`; 0 gives the paper's method.
     """
     check_method(method, w)
-    V = np.empty((topology.n_vertices, 3))
-    V[topology.boundary_vertices] = P[topology.corner_vertex]
-    interior = topology.interior_vertices
-    offsets = topology.face_offsets
-    sizes = offsets[1:] - offsets[:-1]
-    groups = []
-    for L in np.unique(sizes[interior]):
-        faces = interior[sizes[interior] == L]
-        groups.append((faces, topology.face_corner_verts[offsets[faces][:, None] + np.arange(L)]))
+    Pt = np.ascontiguousarray(P.T)
+    V = np.empty((3, topology.n_vertices))
+    V[:, topology.boundary_vertices] = Pt[:, topology.corner_vertex]
+    groups = face_groups(topology, topology.interior_vertices)
     if method == CENTER_OF_MASS:
         for faces, corners in groups:
-            V[faces] = P[corners].mean(axis=1)
-        return V
-    normals, radii, has = simplex_normals_and_radii(P, topology)
-    # A near-degenerate neighbour triangle has a huge circumradius but an unreliable
-    # normal: cap the radius at the triangle's longest edge (eq. 23 weights r^2).
-    nb = topology.neighbours[has]
-    radii[has] = np.minimum(radii[has], np.max(norm(P[nb] - P[np.roll(nb, 1, axis=1)]), axis=1))
+            V[:, faces] = Pt[:, corners].mean(axis=1)
+        return V.T
+    normals, radii = simplex_normals_and_radii(Pt, topology)
     alphas = [normalized_weights(radii[corners] ** 2) for _, corners in groups]     # eq. 23
-    shift = np.zeros((topology.n_vertices, 3))
+    shift = np.zeros((3, topology.n_vertices))
     if sharpen:
-        centroid = face_centroids(P, topology)
-        face_normal = np.zeros_like(centroid)
+        face_normal = np.zeros((3, topology.n_vertices))
         for (faces, corners), alpha in zip(groups, alphas):
-            face_normal[faces] = normalize(np.einsum("fl,fli->fi", alpha, normals[corners]))
-        shift = tangential_sharpening(centroid, face_normal, topology.edges, sharpen)
+            face_normal[:, faces] = normalize((alpha * normals[:, corners]).sum(axis=1))
+        shift = tangential_sharpening(face_centroids(Pt, topology), face_normal, topology.edges, sharpen)
     for (faces, corners), alpha in zip(groups, alphas):
-        V[faces] = tangent_plane_points(P[corners], normals[corners], alpha, w,
-                                        center_shift=shift[faces])
-    return V
-
-
-def face_centroids(P, topology):
-    """(N, 3) mean of each simplex face's vertices."""
-    sizes = np.diff(topology.face_offsets)
-    face = np.repeat(np.arange(sizes.size), sizes)
-    return scatter_sum(face, P[topology.face_corner_verts], sizes.size) / sizes[:, None]
+        V[:, faces] = tangent_plane_points(Pt[:, corners], normals[:, corners], alpha, w,
+                                           center_shift=shift[:, faces]).T
+    return V.T
 
 
 def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W):

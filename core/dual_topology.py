@@ -24,6 +24,7 @@ triangle starts at its smallest face index.
 """
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -43,7 +44,6 @@ class DualTopology:
     neighbours: (S, 3) simplex vertex neighbours, counter-clockwise; for the simplex vertex
         of triangle (v0, v1, v2) the neighbours across edges v0v1, v1v2, v2v0; for a
         midpoint (triangle, corner(a), corner(b)); -1 rows for corners and loose vertices.
-    edges: (E, 2) the triangulation's edges, ``edges[:,0] < edges[:,1]``.
     n_simplex_vertices: S. lead_face: (T,) the face each triangle starts with.
     source_vertex: (N,) index of each triangulation vertex in the caller's input.
     dropped_vertices: loose input vertices (in no face) left out.
@@ -58,7 +58,6 @@ class DualTopology:
     boundary_vertices: np.ndarray
     corner_vertex: np.ndarray
     neighbours: np.ndarray
-    edges: np.ndarray
     n_simplex_vertices: int
     source_vertex: np.ndarray
     dropped_vertices: int
@@ -70,6 +69,11 @@ class DualTopology:
     @property
     def n_vertices(self):
         return self.face_offsets.size - 1
+
+    @cached_property
+    def edges(self):
+        """(E, 2) the triangulation's edges, ``edges[:,0] < edges[:,1]``, sorted."""
+        return unique_edges(self.triangles, self.n_vertices)
 
     @property
     def lead_face(self):
@@ -156,7 +160,6 @@ class DualTopology:
             boundary_vertices=boundary_vertices,
             corner_vertex=corner_vertex,
             neighbours=neighbours,
-            edges=compact[he.edges],
             n_simplex_vertices=S,
             source_vertex=source_vertex,
             dropped_vertices=int(n - N),
@@ -242,7 +245,6 @@ class DualTopology:
             boundary_vertices=boundary_vertices,
             corner_vertex=corner_vertex,
             neighbours=neighbours,
-            edges=unique_edges(triangles, N),
             n_simplex_vertices=S,
             source_vertex=np.arange(N, dtype=np.int64),
             dropped_vertices=int(np.count_nonzero(valence == 0)),

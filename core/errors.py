@@ -20,20 +20,26 @@ class MeshError(ValueError):
         self.indices = np.asarray(indices, dtype=np.int64)
 
 
-def refuse_if(mask_or_indices, kind, what, domain="VERT", *, pairs=None):
+def _refuse(kind, what, shown, domain):
+    preview = ", ".join(str(tuple(int(v) for v in x)) if np.ndim(x) else str(int(x)) for x in shown[:5])
+    more = ", …" if len(shown) > 5 else ""
+    raise MeshError(kind, f"{len(shown)} {what} ({preview}{more})", shown, domain)
+
+
+def refuse_if(mask_or_indices, kind, what, domain="VERT"):
     """Raise :class:`MeshError` when any element is flagged.
 
     ``mask_or_indices``: a boolean mask or an index array of offending elements.
-    ``what``: the sentence body, e.g. ``"edges shared by more than two faces"``;
-    the count and the first few indices are appended.
-    ``pairs``: for edges, an (e, 2) array giving each flagged element's vertex pair.
+    ``what``: the sentence body, e.g. ``"vertices where separate fans of faces meet"``;
+    the count and the first few indices are added.
     """
     arr = np.asarray(mask_or_indices)
     idx = np.flatnonzero(arr) if arr.dtype == bool else arr.astype(np.int64).ravel()
-    if idx.size == 0:
-        return
-    shown = pairs[idx] if pairs is not None else idx
-    preview = ", ".join(str(tuple(x) if np.ndim(x) else int(x)) for x in shown[:5])
-    more = ", …" if idx.size > 5 else ""
-    raise MeshError(kind, f"{idx.size} {what} ({preview}{more})",
-                    shown if pairs is not None else idx, domain)
+    if idx.size:
+        _refuse(kind, what, idx, domain)
+
+
+def refuse_edges(pairs, kind, what):
+    """Raise :class:`MeshError` (domain ``"EDGE"``) when ``pairs`` (k, 2) vertex pairs is not empty."""
+    if len(pairs):
+        _refuse(kind, what, np.asarray(pairs, dtype=np.int64), "EDGE")

@@ -1,58 +1,71 @@
-"""Small vectorised geometry helpers on (n, 3) float64 arrays."""
+"""Small vectorised geometry helpers.
+
+Hot paths store vectors *components first*: (3, ...) arrays, so that every operation
+is a contiguous elementwise one (2-4x faster in numpy than (..., 3) rows).
+"""
 
 import numpy as np
 
 
-def norm(vectors):
-    """(..., 3) -> (...,) Euclidean length."""
-    return np.sqrt(np.einsum("...i,...i->...", vectors, vectors))
+def cross(a, b):
+    """Cross product of (3, ...) arrays."""
+    ax, ay, az = a
+    bx, by, bz = b
+    return np.stack([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx])
 
 
-def normalize(vectors, *, tiny=0.0):
-    """(..., 3) unit vectors; vectors no longer than ``tiny`` become zero (never NaN)."""
-    length = norm(vectors)
-    safe = np.where(length > tiny, length, np.inf)
-    return vectors / safe[..., None]
+def dot(a, b):
+    """Dot product of (3, ...) arrays -> (...)."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def norm(a):
+    """Length of (3, ...) vectors -> (...)."""
+    return np.sqrt(dot(a, a))
+
+
+def normalize(a):
+    """(3, ...) unit vectors; zero vectors stay zero (never NaN)."""
+    length = norm(a)
+    return a / np.where(length > 0, length, np.inf)
 
 
 def scatter_sum(index, values, size):
-    """Sum rows of ``values`` (k,) or (k, d) into ``size`` bins given by ``index`` (k,)."""
+    """Sum ``values`` (k,) or (3, k) into ``size`` bins given by ``index`` (k,)."""
     if values.ndim == 1:
         return np.bincount(index, weights=values, minlength=size)
-    return np.stack([np.bincount(index, weights=values[:, j], minlength=size)
-                     for j in range(values.shape[1])], axis=1)
+    return np.stack([np.bincount(index, weights=x, minlength=size) for x in values])
 
 
-def triangle_areas_and_normals(V, F):
-    """Per-triangle area (m,) and unit normal (m, 3); degenerate triangles get a zero normal."""
-    cross = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
-    double_area = norm(cross)
-    return 0.5 * double_area, normalize(cross)
+def triangle_cross(Vt, F):
+    """(3, m) cross products (v1 - v0) x (v2 - v0) of triangles F (m, 3) over Vt (3, n)."""
+    p = Vt[:, F.T]                                        # (3, 3 corners, m)
+    return cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
 
 
-def vertex_normals(V, F, n_vertices):
-    """Angle-weighted vertex normals (paper eq. 21), (n, 3) unit or zero.
+def vertex_normals(Vt, F, n_vertices):
+    """Angle-weighted vertex normals (paper eq. 21) and incident areas (eq. 22).
 
-    Each triangle's unit normal is weighted by its interior angle at the vertex.
-    Returns (normals, incident_area (n,)), the area summed over incident triangles (eq. 22).
+    Vt: (3, n) vertex positions; F: (m, 3) triangles.
+    Returns (normals (3, n) unit or zero, incident_area (n,)): zero-area triangles add nothing.
     """
-    area, face_normal = triangle_areas_and_normals(V, F)
-    corners = V[F]                                    # (m, 3, 3)
-    to_next = np.roll(corners, -1, axis=1) - corners  # edge leaving each corner
-    to_prev = np.roll(corners, 1, axis=1) - corners
-    angle = np.arctan2(norm(np.cross(to_next, to_prev)),
-                       np.einsum("ijk,ijk->ij", to_next, to_prev))  # (m, 3)
-    weighted = (angle[:, :, None] * face_normal[:, None, :]).reshape(-1, 3)
-    index = F.ravel()
+    p = Vt[:, F.T]                                        # (3, 3 corners, m)
+    edge = np.roll(p, -1, axis=1) - p                     # edge leaving each corner
+    face_cross = cross(edge[:, 0], -edge[:, 2])
+    double_area = norm(face_cross)
+    # At every corner |e_out x e_in| is twice the triangle's area: one norm serves all three.
+    angle = np.arctan2(double_area, -dot(edge, np.roll(edge, 1, axis=1)))   # (3 corners, m)
+    face_normal = face_cross / np.where(double_area > 0, double_area, np.inf)
+    index = F.T.ravel()
+    weighted = (face_normal[:, None, :] * angle).reshape(3, -1)
     normals = normalize(scatter_sum(index, weighted, n_vertices))
-    incident_area = np.bincount(index, weights=np.repeat(area, 3), minlength=n_vertices)
+    incident_area = np.bincount(index, weights=np.repeat(0.5 * double_area, 3), minlength=n_vertices)
     return normals, incident_area
 
 
 def circumradius(a, b, c):
-    """Circumradius (n,) of triangles with vertices (n, 3) a, b, c; inf when degenerate."""
-    ab, bc, ca = norm(b - a), norm(c - b), norm(a - c)
-    double_area = norm(np.cross(b - a, c - a))
+    """Circumradius of triangles with vertices a, b, c (3, n); inf when degenerate."""
+    double_area = norm(cross(b - a, c - a))
     with np.errstate(divide="ignore", invalid="ignore"):
-        r = ab * bc * ca / (2.0 * double_area)
+        r = norm(b - a) * norm(c - b) * norm(a - c) / (2.0 * double_area)
     return np.where(double_area > 0, r, np.inf)

@@ -6,7 +6,7 @@ The nearest-point query is not here: pass the distances of the samples to
 
 import numpy as np
 
-from .geometry import triangle_areas_and_normals
+from .geometry import norm, triangle_cross
 
 DEFAULT_SAMPLES_PER_TRIANGLE = 10
 MIN_SAMPLES = 100_000
@@ -27,7 +27,7 @@ def sample_surface(V, F, n_samples=None, seed=0):
     m = F.shape[0]
     n_samples = max(DEFAULT_SAMPLES_PER_TRIANGLE * m, MIN_SAMPLES) if n_samples is None else int(n_samples)
     rng = np.random.default_rng(seed)
-    area, _ = triangle_areas_and_normals(V, F)
+    area = 0.5 * norm(triangle_cross(np.ascontiguousarray(V.T), F))
     total = area.sum()
     if total <= 0:
         return V[F[:, 0]].copy(), np.arange(m)

@@ -36,70 +36,86 @@ KAPPA_MIN = 0.5
 KAPPA_MAX = 4.0
 
 
-def point_weight(offset_to_centroid, normals, alpha, wL, kappa_range=(KAPPA_MIN, KAPPA_MAX)):
-    """kappa = L * beta (eq. 19, clamped) for a batch of faces.
+CHUNK = 16384  # faces per batch: keeps the solver's (f,) rows in cache
 
-    offset_to_centroid: (f, L, 3) p_i - c. normals: (f, L, 3). alpha: (f, L). wL: w for L corners.
-    Returns (f,) kappa, and (f, L) the normal offsets (p_i - c) . n_i.
+
+def tangent_plane_points(points, normals, alpha, w=DEFAULT_W, kappa_range=(KAPPA_MIN, KAPPA_MAX),
+                         center_shift=None):
+    """Dual vertices of f faces, solved in cache-sized chunks; see :func:`solve_faces`."""
+    f = points.shape[2]
+    out = np.empty((f, 3))
+    for s in range(0, f, CHUNK):
+        e = min(s + CHUNK, f)
+        shift = None if center_shift is None else center_shift[:, s:e]
+        out[s:e] = solve_faces(points[:, :, s:e], normals[:, :, s:e], alpha[:, s:e], w, kappa_range, shift)
+    return out
+
+
+def solve_faces(points, normals, alpha, w, kappa_range, center_shift):
+    """Dual vertices of f faces with L corners each (eq. 6 with beta from eq. 19).
+
+    points, normals: (3, L, f) components first, faces last: corner positions and unit
+        normals (a zero normal ignores that plane).
+    alpha: (L, f) plane weights summing to 1 per face. w: the paper's w for triangles.
+    center_shift: optional (3, f) displacement of the point term's center from the
+        centroid (see :func:`tangential_sharpening`); the bound on |q - c| grows by it.
+    Returns (f, 3) float64, always finite.
+
+    Written as a few hundred operations on contiguous (f,) rows (loops run over the 3
+    components and L corners only): numpy is memory-bound here, and this touches each
+    input once instead of building (3, L, f) temporaries.
     """
-    o = np.einsum("fli,fli->fl", offset_to_centroid, normals)
-    dq = wL * np.einsum("fl,fli->fi", o, normals)                         # q_bar - c
-    residual = np.einsum("fli,fi->fl", normals, dq) - o                   # n_i . (q_bar - p_i)
-    T = np.einsum("fl,fli->fi", alpha * residual, normals)
-    dq2 = np.einsum("fi,fi->f", dq, dq)
-    scale2 = np.einsum("fli,fli->f", offset_to_centroid, offset_to_centroid)
-    meaningful = dq2 > 1e-20 * scale2
+    L = points.shape[1]
+    dims, corners = range(3), range(L)
+    c = [sum(points[k, i] for i in corners) / L for k in dims]
+    d = [[points[k, i] - c[k] for i in corners] for k in dims]                  # p_i - c
+    n = normals
+    o = [d[0][i] * n[0, i] + d[1][i] * n[1, i] + d[2][i] * n[2, i] for i in corners]
+    wL = w * 3.0 / L
+    dq = [wL * sum(o[i] * n[k, i] for i in corners) for k in dims]              # eq. 15: q_bar - c
+    weighted_residual = [alpha[i] * (dq[0] * n[0, i] + dq[1] * n[1, i] + dq[2] * n[2, i] - o[i])
+                         for i in corners]                                      # alpha_i A_i . q_bar
+    T = [sum(weighted_residual[i] * n[k, i] for i in corners) for k in dims]    # eq. 20
+    dq2 = dq[0] * dq[0] + dq[1] * dq[1] + dq[2] * dq[2]
     with np.errstate(divide="ignore", invalid="ignore"):
-        kappa = np.where(meaningful, -np.einsum("fi,fi->f", T, dq) / dq2, 1.0)
-    return np.clip(kappa, *kappa_range), o
+        kappa = -(T[0] * dq[0] + T[1] * dq[1] + T[2] * dq[2]) / dq2             # L * eq. 19
+    kappa = np.clip(np.where(dq2 > 0, kappa, 1.0), *kappa_range)
+    an = [[alpha[i] * n[k, i] for i in corners] for k in dims]
+    g = [sum(an[k][i] * o[i] for i in corners) for k in dims]
+    if center_shift is not None:
+        g = [g[k] + kappa * center_shift[k] for k in dims]
+    M = [sum(an[a][i] * n[b, i] for i in corners) for a, b in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))]
+    M[0] += kappa
+    M[3] += kappa
+    M[5] += kappa
+    x = solve_spd3(M, g)
+    return np.stack([c[k] + x[k] for k in dims], axis=1)
 
 
 def solve_spd3(M, g):
-    """Solve (f, 3, 3) symmetric positive definite systems M x = g (f, 3) in closed form."""
-    m00, m01, m02 = M[:, 0, 0], M[:, 0, 1], M[:, 0, 2]
-    m11, m12, m22 = M[:, 1, 1], M[:, 1, 2], M[:, 2, 2]
+    """Solve symmetric positive definite 3x3 systems in closed form (adjugate / determinant).
+
+    M: the six entries (m00, m01, m02, m11, m12, m22), each (f,). g: 3 rows (f,). Returns 3 rows.
+    """
+    m00, m01, m02, m11, m12, m22 = M
     a00 = m11 * m22 - m12 * m12
     a01 = m02 * m12 - m01 * m22
     a02 = m01 * m12 - m02 * m11
     a11 = m00 * m22 - m02 * m02
     a12 = m01 * m02 - m00 * m12
     a22 = m00 * m11 - m01 * m01
-    det = m00 * a00 + m01 * a01 + m02 * a02
-    g0, g1, g2 = g[:, 0], g[:, 1], g[:, 2]
-    x = np.stack([a00 * g0 + a01 * g1 + a02 * g2,
-                  a01 * g0 + a11 * g1 + a12 * g2,
-                  a02 * g0 + a12 * g1 + a22 * g2], axis=1)
-    return x / det[:, None]
-
-
-def tangent_plane_points(points, normals, alpha, w=DEFAULT_W, kappa_range=(KAPPA_MIN, KAPPA_MAX),
-                         center_shift=None):
-    """Dual vertices of f faces with L corners each (eq. 6 with beta from eq. 19).
-
-    points, normals: (f, L, 3) corner positions and unit (or zero: plane ignored) normals.
-    alpha: (f, L) plane weights summing to 1 per face. w: the paper's w for triangles.
-    center_shift: optional (f, 3) displacement of the point term's center from the
-        centroid (see :func:`tangential_sharpening`); the bound on |q - c| grows by it.
-    Returns (f, 3) float64, always finite.
-    """
-    L = points.shape[1]
-    centroid = points.mean(axis=1)
-    offset = points - centroid[:, None, :]
-    kappa, o = point_weight(offset, normals, alpha, w * 3.0 / L, kappa_range)
-    M = np.einsum("fl,fli,flj->fij", alpha, normals, normals)
-    M[:, [0, 1, 2], [0, 1, 2]] += kappa[:, None]
-    g = np.einsum("fl,fli->fi", alpha * o, normals)
-    if center_shift is not None:
-        g += kappa[:, None] * center_shift
-    return centroid + solve_spd3(M, g)
+    inv_det = 1.0 / (m00 * a00 + m01 * a01 + m02 * a02)
+    g0, g1, g2 = g
+    return [(a00 * g0 + a01 * g1 + a02 * g2) * inv_det,
+            (a01 * g0 + a11 * g1 + a12 * g2) * inv_det,
+            (a02 * g0 + a12 * g1 + a22 * g2) * inv_det]
 
 
 def normalized_weights(raw):
-    """(f, L) non-negative weights -> rows summing to 1 (uniform where a row sums to 0)."""
-    total = raw.sum(axis=1, keepdims=True)
-    uniform = np.full_like(raw, 1.0 / raw.shape[1])
+    """(L, f) non-negative weights -> columns summing to 1 (uniform where a column sums to 0)."""
+    total = raw.sum(axis=0)
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(total > 0, raw / total, uniform)
+        return np.where(total > 0, raw / total, 1.0 / raw.shape[0])
 
 
 DEFAULT_SHARPEN = 2.0 / 3.0
@@ -120,15 +136,15 @@ def tangential_sharpening(centroids, normals, edges, sharpen=DEFAULT_SHARPEN):
     repeated cycles stay contractive. Only the tangential part is used (projected out
     along ``normals``), the normal part being the planes' job.
 
-    centroids: (N, 3); normals: (N, 3) unit or zero; edges: (E, 2) vertex pairs.
+    centroids: (3, N); normals: (3, N) unit or zero; edges: (E, 2) vertex pairs.
+    Returns (3, N).
     """
-    n = centroids.shape[0]
+    n = centroids.shape[1]
+    a, b = edges[:, 0], edges[:, 1]
     degree = np.bincount(edges.ravel(), minlength=n).astype(np.float64)
-    neighbour_sum = np.zeros_like(centroids)
-    for a, b in ((0, 1), (1, 0)):
-        for k in range(3):
-            neighbour_sum[:, k] += np.bincount(edges[:, a], weights=centroids[edges[:, b], k], minlength=n)
+    neighbour_sum = np.stack([np.bincount(a, weights=x[b], minlength=n)
+                              + np.bincount(b, weights=x[a], minlength=n) for x in centroids])
     with np.errstate(invalid="ignore", divide="ignore"):
-        laplacian = np.where(degree[:, None] > 0, centroids - neighbour_sum / degree[:, None], 0.0)
-    tangential = laplacian - np.einsum("ij,ij->i", laplacian, normals)[:, None] * normals
+        laplacian = np.where(degree > 0, centroids - neighbour_sum / degree, 0.0)
+    tangential = laplacian - (laplacian * normals).sum(axis=0) * normals
     return sharpen * tangential

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import MeshError, refuse_if
+from .errors import MeshError, refuse_edges, refuse_if
 
 
 @dataclass(frozen=True)
@@ -23,17 +23,18 @@ class HalfEdges:
 
     face_of_corner, next_corner, prev_corner: (k,) int64, within the corner's face.
     twin: (k,) int64, the opposite half-edge's corner, -1 on the boundary.
-    edge_of_corner: (k,) int64 into ``edges``; edges: (e, 2) int64, ``edges[:,0] < edges[:,1]``.
-    edge_face_count: (e,) int64, faces using each edge (1 boundary, 2 interior, >2 non-manifold).
+    With ``with_edges``: edges (e, 2) int64 with ``edges[:,0] < edges[:,1]``,
+    edge_of_corner (k,) into it and edge_face_count (e,) (1 boundary, 2 interior,
+    >2 non-manifold); otherwise these three are None.
     """
 
     face_of_corner: np.ndarray
     next_corner: np.ndarray
     prev_corner: np.ndarray
     twin: np.ndarray
-    edge_of_corner: np.ndarray
-    edges: np.ndarray
-    edge_face_count: np.ndarray
+    edge_of_corner: np.ndarray = None
+    edges: np.ndarray = None
+    edge_face_count: np.ndarray = None
 
 
 def face_offsets_of_triangles(n_triangles):
@@ -57,6 +58,11 @@ def check_polygons(corner_verts, face_offsets, n_vertices):
         bad = np.flatnonzero((corner_verts < 0) | (corner_verts >= n_vertices))
         faces = np.searchsorted(face_offsets, bad, side="right") - 1
         refuse_if(np.unique(faces), "bad_indices", "faces with vertex indices out of range", "FACE")
+    if (sizes == 3).all():
+        a, b, c = corner_verts.reshape(-1, 3).T
+        refuse_if((a == b) | (b == c) | (c == a), "degenerate_faces",
+                  "faces that use the same vertex twice", "FACE")
+        return corner_verts, face_offsets
     face_of_corner = np.repeat(np.arange(sizes.size, dtype=np.int64), sizes)
     key = face_of_corner * n_vertices + corner_verts
     sorted_key = np.sort(key)
@@ -66,53 +72,69 @@ def check_polygons(corner_verts, face_offsets, n_vertices):
     return corner_verts, face_offsets
 
 
-def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True):
+def corner_cycles(face_offsets):
+    """(face_of_corner, next_corner, prev_corner), each (k,) int64, of polygon faces."""
+    sizes = np.diff(face_offsets)
+    k = int(face_offsets[-1])
+    corner = np.arange(k, dtype=np.int64)
+    if sizes.size and (sizes == 3).all():
+        face_of_corner = corner // 3
+        last = corner % 3 == 2
+        return face_of_corner, np.where(last, corner - 2, corner + 1), np.where(corner % 3 == 0, corner + 2, corner - 1)
+    face_of_corner = np.repeat(np.arange(sizes.size, dtype=np.int64), sizes)
+    first = face_offsets[:-1][face_of_corner]
+    last = face_offsets[1:][face_of_corner] - 1
+    return face_of_corner, np.where(corner == last, first, corner + 1), np.where(corner == first, last, corner - 1)
+
+
+def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True, with_edges=False):
     """Build :class:`HalfEdges` for a validated polygon mesh.
 
     With ``require_manifold`` (default), refuses edges used by more than two faces
-    (``non_manifold_edges``) and edges whose two faces traverse them in the same
-    direction (``inconsistent_orientation``); offending edges are reported as vertex
-    pairs. Without it, ``twin`` pairs only edges used exactly twice in opposite directions.
-    """
-    k = corner_verts.size
-    sizes = np.diff(face_offsets)
-    face_of_corner = np.repeat(np.arange(sizes.size, dtype=np.int64), sizes)
-    corner = np.arange(k, dtype=np.int64)
-    first = face_offsets[:-1][face_of_corner]
-    last = face_offsets[1:][face_of_corner] - 1
-    next_corner = np.where(corner == last, first, corner + 1)
-    prev_corner = np.where(corner == first, last, corner - 1)
+    (``non_manifold_edges``) and edges two faces traverse in the same direction
+    (``inconsistent_orientation``), reported as vertex pairs. Otherwise ``twin``
+    pairs only edges used exactly twice in opposite directions.
 
+    One sort does it all: the key of half-edge a->b is (min, max, a > b), so the two
+    halves of a good edge sort next to each other with different direction bits.
+    """
+    face_of_corner, next_corner, prev_corner = corner_cycles(face_offsets)
+    k = corner_verts.size
     src = corner_verts
     dst = corner_verts[next_corner]
     lo = np.minimum(src, dst)
-    hi = np.maximum(src, dst)
-    key = lo * np.int64(n_vertices) + hi
+    key = ((lo * np.int64(n_vertices) + (src + dst - lo)) << 1) | (src > dst)
     order = np.argsort(key)
     sorted_key = key[order]
-    starts_run = np.empty(k, dtype=bool)
-    starts_run[:1] = True
-    np.not_equal(sorted_key[1:], sorted_key[:-1], out=starts_run[1:])
+    edge_key = sorted_key >> 1
+    same_edge = edge_key[1:] == edge_key[:-1]                  # (k-1,) position i pairs with i+1
+    crowded = np.zeros(k, dtype=bool)                         # member of a run of 3 or more
+    triple = np.flatnonzero(edge_key[2:] == edge_key[:-2])
+    crowded[triple] = crowded[triple + 1] = crowded[triple + 2] = True
+    same_direction = same_edge & (sorted_key[1:] == sorted_key[:-1])
+    if require_manifold:
+        def pairs_at(positions):
+            key_ = edge_key[positions]
+            return np.unique(np.stack([key_ // n_vertices, key_ % n_vertices], axis=1), axis=0)
+        refuse_edges(pairs_at(np.flatnonzero(crowded)), "non_manifold_edges",
+                     "edges shared by more than two faces")
+        refuse_edges(pairs_at(np.flatnonzero(same_direction)), "inconsistent_orientation",
+                     "edges whose two faces disagree on orientation")
+    i = np.flatnonzero(same_edge & ~same_direction & ~crowded[:-1] & ~crowded[1:])
+    twin = np.full(k, -1, dtype=np.int64)
+    a, b = order[i], order[i + 1]
+    twin[a] = b
+    twin[b] = a
+    if not with_edges:
+        return HalfEdges(face_of_corner, next_corner, prev_corner, twin)
+    starts_run = np.concatenate([[True], ~same_edge])
     run_starts = np.flatnonzero(starts_run)
-    edge_face_count = np.diff(np.append(run_starts, k))
     edge_of_corner = np.empty(k, dtype=np.int64)
     edge_of_corner[order] = np.cumsum(starts_run) - 1
-    first_corner_of_edge = order[run_starts]
-    edges = np.stack([lo[first_corner_of_edge], hi[first_corner_of_edge]], axis=1)
-
-    paired = run_starts[edge_face_count == 2]
-    a, b = order[paired], order[paired + 1]
-    opposite = src[a] != src[b]
-    if require_manifold:
-        refuse_if(edge_face_count > 2, "non_manifold_edges",
-                  "edges shared by more than two faces", "EDGE", pairs=edges)
-        refuse_if(edge_of_corner[a[~opposite]], "inconsistent_orientation",
-                  "edges whose two faces disagree on orientation", "EDGE", pairs=edges)
-    twin = np.full(k, -1, dtype=np.int64)
-    twin[a[opposite]] = b[opposite]
-    twin[b[opposite]] = a[opposite]
+    first_key = edge_key[run_starts]
+    edges = np.stack([first_key // n_vertices, first_key % n_vertices], axis=1)
     return HalfEdges(face_of_corner, next_corner, prev_corner, twin,
-                     edge_of_corner, edges, edge_face_count)
+                     edge_of_corner, edges, np.diff(np.append(run_starts, k)))
 
 
 @dataclass(frozen=True)
@@ -135,8 +157,9 @@ def vertex_rings(corner_verts, he, n_vertices):
     """Order the corners around each vertex (``non_manifold_vertices`` refused).
 
     The face after corner c counter-clockwise around its vertex is the one across the
-    edge entering c: ``twin[prev_corner[c]]``. Rings are ranked by pointer jumping, so
-    the cost is O(k log(max valence)) with no loop over vertices.
+    edge entering c: ``twin[prev_corner[c]]``. All rings are walked in lockstep, one
+    step per ring position, so the loop runs max-valence times over shrinking arrays.
+    A vertex whose walk ends before visiting all its corners has a second fan.
     """
     k = corner_verts.size
     valence = np.bincount(corner_verts, minlength=n_vertices)
@@ -150,31 +173,27 @@ def vertex_rings(corner_verts, he, n_vertices):
               "vertices where separate fans of faces meet", "VERT")
     is_boundary = starts_per_vertex == 1
 
-    start = np.full(n_vertices, -1, dtype=np.int64)
-    start[corner_verts] = np.arange(k, dtype=np.int64)
-    start[corner_verts[chain_starts]] = chain_starts
-    closed = np.flatnonzero(~is_boundary & (valence > 0))
-    # Open each closed ring just before its start corner so that every ring is a chain.
-    successor[he.next_corner[he.twin[start[closed]]]] = -1
+    start = np.empty(n_vertices, dtype=np.int64)
+    start[corner_verts] = np.arange(k, dtype=np.int64)      # any corner starts a closed ring
+    start[corner_verts[chain_starts]] = chain_starts        # an open one starts at its boundary
 
-    distance = (successor >= 0).astype(np.int64)
-    pointer = successor.copy()
-    active = np.flatnonzero(pointer >= 0)
-    steps = int(np.ceil(np.log2(max(int(valence.max(initial=1)), 2)))) + 1
-    for _ in range(steps):
-        if active.size == 0:
-            break
-        target = pointer[active]
-        distance[active] += distance[target]
-        pointer[active] = pointer[target]
-        active = active[pointer[active] >= 0]
-    # Corners still on a cycle belong to a second closed fan at the same vertex.
-    refuse_if(np.unique(corner_verts[active]), "non_manifold_vertices",
-              "vertices where separate fans of faces meet", "VERT")
-
-    rank = valence[corner_verts] - 1 - distance
     ring = np.empty(k, dtype=np.int64)
-    ring[offsets[corner_verts] + rank] = np.arange(k, dtype=np.int64)
+    visited = np.zeros(n_vertices, dtype=np.int64)
+    active = np.flatnonzero(valence > 0)
+    first = current = start[active]
+    position = offsets[active]
+    ring[position] = current
+    step = 1
+    while active.size:
+        following = successor[current]
+        going = (following >= 0) & (following != first)
+        visited[active[~going]] = step
+        active, current, first = active[going], following[going], first[going]
+        position = position[going] + 1
+        ring[position] = current
+        step += 1
+    refuse_if(visited != valence, "non_manifold_vertices",
+              "vertices where separate fans of faces meet", "VERT")
     return VertexRings(ring, offsets, valence, is_boundary)
 
 

@@ -1,0 +1,115 @@
+"""Simplex angle, metric parameters and circle radius (paper eqs. 2-5, Delingette 1999).
+
+For simplex vertex p with neighbours N1, N2, N3 (counter-clockwise): C, r the circle
+through the neighbours, N its plane's unit normal, h the projection of p on that
+plane, H = (p - h) . N the signed height, d = |C - h|.
+
+Sign convention. Eq. (2) as printed gives rho ~ 0 for a vertex just above its
+neighbours' plane but rho ~ pi just below it, and disagrees with eq. (5). We use the
+convention that makes (2) continuous and consistent with (4)-(5): sin(rho) has the
+sign of H. Then tan(rho) = 2 r H / (r^2 - d^2 - H^2), i.e.
+
+    rho = atan2(2 r H, r^2 - d^2 - H^2)
+
+which needs no circumsphere (R is infinite for a flat vertex) and inverts exactly to
+eq. (5)'s L(r, d, rho) = H.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .geometry import norm, normalize
+
+
+@dataclass(frozen=True)
+class SimplexGeometry:
+    """Per-vertex simplex quantities (S vertices; NaN rows where a vertex has no 3 neighbours).
+
+    angle: (S,) simplex angle rho in [-pi, pi]. metric: (S, 3) epsilon_1..3, summing to 1.
+    radius: (S,) r. normal: (S, 3) N. center: (S, 3) C. height: (S,) H. distance: (S,) d.
+    """
+
+    angle: np.ndarray
+    metric: np.ndarray
+    radius: np.ndarray
+    normal: np.ndarray
+    center: np.ndarray
+    height: np.ndarray
+    distance: np.ndarray
+
+    @property
+    def mean_curvature(self):
+        """|sin rho| / r (S,): Delingette's mean-curvature estimate, in 1 / length units."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.abs(np.sin(self.angle)) / self.radius
+
+
+def circumcenter(a, b, c):
+    """Circumcenter (n, 3) of triangles a, b, c (n, 3); NaN when degenerate."""
+    ab, ac = b - a, c - a
+    n = np.cross(ab, ac)
+    n2 = np.einsum("ij,ij->i", n, n)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        offset = (np.einsum("ij,ij->i", ac, ac)[:, None] * np.cross(n, ab)
+                  + np.einsum("ij,ij->i", ab, ab)[:, None] * np.cross(ac, n)) / (2.0 * n2[:, None])
+    return a + np.where(n2[:, None] > 0, offset, np.nan)
+
+
+def simplex_geometry(points, neighbours):
+    """Compute :class:`SimplexGeometry` of points (S, 3) with neighbour indices (S, 3), -1 = none."""
+    S = points.shape[0]
+    has = neighbours[:, 0] >= 0
+    a, b, c = (points[neighbours[has, k]] for k in range(3))
+    p = points[has]
+    N = normalize(np.cross(b - a, c - a))
+    C = circumcenter(a, b, c)
+    r = norm(C - a)
+    H = np.einsum("ij,ij->i", p - a, N)
+    h = p - H[:, None] * N
+    # Barycentric coordinates of h in triangle (a, b, c): eq. (3).
+    area = np.einsum("ij,ij->i", np.cross(b - a, c - a), N)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        e1 = np.einsum("ij,ij->i", np.cross(c - b, h - b), N) / area
+        e2 = np.einsum("ij,ij->i", np.cross(a - c, h - c), N) / area
+    d = norm(C - h)
+    rho = np.arctan2(2.0 * r * H, r * r - d * d - H * H)
+    out = {key: np.full((S,) + shape, np.nan) for key, shape in
+           (("angle", ()), ("metric", (3,)), ("radius", ()), ("normal", (3,)),
+            ("center", (3,)), ("height", ()), ("distance", ()))}
+    out["angle"][has] = rho
+    out["metric"][has] = np.stack([e1, e2, 1.0 - e1 - e2], axis=1)
+    out["radius"][has] = r
+    out["normal"][has] = N
+    out["center"][has] = C
+    out["height"][has] = H
+    out["distance"][has] = d
+    return SimplexGeometry(**out)
+
+
+def height_from_angle(r, d, rho):
+    """Eq. (5): L(r, d, rho), the signed height of a vertex above its neighbours' plane.
+
+    Written with sin and cos instead of tan (no chi switch, no inf at |rho| = pi/2),
+    choosing of the two equivalent forms the one without cancellation.
+    """
+    s, c = np.sin(rho), np.cos(rho)
+    root = np.sqrt(np.maximum(r * r * c * c + (r * r - d * d) * s * s, 0.0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        positive = (r * r - d * d) * s / (root + r * c)
+        negative = (root - r * c) / s
+    return np.where(c >= 0, positive, negative)
+
+
+def rebuild_points(points, neighbours, geometry):
+    """Eqs. (3)-(4): vertex positions from neighbours and (metric, angle, radius, distance).
+
+    Returns (S, 3); rows without neighbours are NaN. The inverse of :func:`simplex_geometry`.
+    """
+    has = neighbours[:, 0] >= 0
+    nb = points[neighbours[has]]                                       # (s, 3, 3)
+    h = np.einsum("sk,ski->si", geometry.metric[has], nb)
+    L = height_from_angle(geometry.radius[has], geometry.distance[has], geometry.angle[has])
+    out = np.full_like(points, np.nan)
+    out[has] = h + L[:, None] * geometry.normal[has]
+    return out
