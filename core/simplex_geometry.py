@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .geometry import norm, normalize
+from .geometry import cross, dot, norm, normalize
 
 
 @dataclass(frozen=True)
@@ -46,32 +46,32 @@ class SimplexGeometry:
 
 
 def circumcenter(a, b, c):
-    """Circumcenter (n, 3) of triangles a, b, c (n, 3); NaN when degenerate."""
+    """Circumcenter (3, n) of triangles with vertices a, b, c (3, n); NaN when degenerate."""
     ab, ac = b - a, c - a
-    n = np.cross(ab, ac)
-    n2 = np.einsum("ij,ij->i", n, n)
+    n = cross(ab, ac)
+    n2 = dot(n, n)
     with np.errstate(divide="ignore", invalid="ignore"):
-        offset = (np.einsum("ij,ij->i", ac, ac)[:, None] * np.cross(n, ab)
-                  + np.einsum("ij,ij->i", ab, ab)[:, None] * np.cross(ac, n)) / (2.0 * n2[:, None])
-    return a + np.where(n2[:, None] > 0, offset, np.nan)
+        offset = (dot(ac, ac) * cross(n, ab) + dot(ab, ab) * cross(ac, n)) / (2.0 * n2)
+    return a + np.where(n2 > 0, offset, np.nan)
 
 
 def simplex_geometry(points, neighbours):
     """Compute :class:`SimplexGeometry` of points (S, 3) with neighbour indices (S, 3), -1 = none."""
     S = points.shape[0]
     has = neighbours[:, 0] >= 0
-    a, b, c = (points[neighbours[has, k]] for k in range(3))
-    p = points[has]
-    N = normalize(np.cross(b - a, c - a))
+    Pt = np.ascontiguousarray(points.T)
+    a, b, c = (Pt[:, neighbours[has, k]] for k in range(3))
+    p = Pt[:, has]
+    N = normalize(cross(b - a, c - a))
     C = circumcenter(a, b, c)
     r = norm(C - a)
-    H = np.einsum("ij,ij->i", p - a, N)
-    h = p - H[:, None] * N
+    H = dot(p - a, N)
+    h = p - H * N
     # Barycentric coordinates of h in triangle (a, b, c): eq. (3).
-    area = np.einsum("ij,ij->i", np.cross(b - a, c - a), N)
+    area = dot(cross(b - a, c - a), N)
     with np.errstate(divide="ignore", invalid="ignore"):
-        e1 = np.einsum("ij,ij->i", np.cross(c - b, h - b), N) / area
-        e2 = np.einsum("ij,ij->i", np.cross(a - c, h - c), N) / area
+        e1 = dot(cross(c - b, h - b), N) / area
+        e2 = dot(cross(a - c, h - c), N) / area
     d = norm(C - h)
     rho = np.arctan2(2.0 * r * H, r * r - d * d - H * H)
     out = {key: np.full((S,) + shape, np.nan) for key, shape in
@@ -80,8 +80,8 @@ def simplex_geometry(points, neighbours):
     out["angle"][has] = rho
     out["metric"][has] = np.stack([e1, e2, 1.0 - e1 - e2], axis=1)
     out["radius"][has] = r
-    out["normal"][has] = N
-    out["center"][has] = C
+    out["normal"][has] = N.T
+    out["center"][has] = C.T
     out["height"][has] = H
     out["distance"][has] = d
     return SimplexGeometry(**out)

@@ -57,3 +57,16 @@ def distance_summary(face_sample_distances, vertex_distances, diagonal):
         "samples": int(every.size),
         "diagonal": float(diagonal),
     }
+
+
+def fan_triangles(corner_verts, face_offsets):
+    """(t, 3) triangles fanning every polygon from its first corner (for sampling polygons)."""
+    sizes = np.diff(face_offsets)
+    first = np.repeat(face_offsets[:-1], sizes - 2)
+    step = np.arange(first.size) - np.repeat(np.cumsum(sizes - 2) - (sizes - 2), sizes - 2)
+    return np.stack([corner_verts[first], corner_verts[first + step + 1], corner_verts[first + step + 2]], axis=1)
+
+
+def point_to_point_error(A, B, diagonal):
+    """Mean |A_i - B_i| / diagonal of corresponding points (n, 3): the paper's Figure 6 measure."""
+    return float(np.linalg.norm(A - B, axis=1).mean() / diagonal)

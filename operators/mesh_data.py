@@ -67,3 +67,39 @@ def get_attribute(mesh, name):
             attribute.data.foreach_get(key, values)
             return values if columns == 1 else values.reshape(-1, columns)
     return None
+
+
+def triangulated_polygons(mesh):
+    """(F (m, 3) int64, number of faces that were split) for any polygon mesh.
+
+    Triangles are returned as they are; quads and n-gons are split with
+    ``bmesh.ops.triangulate`` (beauty), which keeps vertex indices.
+    """
+    corner_verts, offsets = mesh_polygons(mesh)
+    sizes = np.diff(offsets)
+    if (sizes == 3).all():
+        return corner_verts.reshape(-1, 3), 0
+    import bmesh
+
+    bm = bmesh.new()
+    try:
+        bm.from_mesh(mesh)
+        bmesh.ops.triangulate(bm, faces=[f for f in bm.faces if len(f.verts) > 3],
+                              quad_method="BEAUTY", ngon_method="BEAUTY")
+        triangulated = bpy.data.meshes.new("simplex_dual_triangulated")
+        try:
+            bm.to_mesh(triangulated)
+            cv, _ = mesh_polygons(triangulated)
+        finally:
+            bpy.data.meshes.remove(triangulated)
+    finally:
+        bm.free()
+    return cv.reshape(-1, 3), int(np.count_nonzero(sizes != 3))
+
+
+def object_mesh(obj, depsgraph, evaluated):
+    """Context manager-free access to an object's mesh: returns (mesh, release callable)."""
+    if not evaluated:
+        return obj.data, lambda: None
+    evaluated_object = obj.evaluated_get(depsgraph)
+    return evaluated_object.to_mesh(), evaluated_object.to_mesh_clear

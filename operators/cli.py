@@ -1,0 +1,283 @@
+"""The batch command, one code path for both launchers:
+
+    blender --background --command simplex_dual <command> …   (extension installed)
+    python -m simplex_dual <command> …                         (bpy module)
+
+Exit status: 0 success, 2 usage error, 1 input or processing error, reported as one
+line ``simplex_dual: error: …`` on stderr. Nothing is written before the inputs are
+validated, outputs are renamed into place, inputs are never overwritten.
+"""
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+
+import bpy
+import numpy as np
+
+from ..core import DEFAULT_W, DualTopology, MeshError, mesh_statistics, simplex_geometry
+from .conversion import CONVERTERS, TO_SIMPLEX, TO_TRIANGLES
+from .evaluation import METHODS, Progress, cycle_errors, surface_distance
+from .file_io import FORMATS, FileError, check_writable, extension_of, imported_mesh, write_mesh
+from .mesh_data import mesh_points, mesh_polygons, triangulated_polygons
+
+PROG = "simplex_dual"
+
+
+class UsageError(Exception):
+    """Raised by the parser instead of exiting, so that the launchers choose the exit."""
+
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise UsageError(f"{message} (see '{self.prog} --help')")
+
+
+def build_parser():
+    parser = Parser(prog=PROG, description="Convert triangle meshes to simplex meshes and back, "
+                    "keeping the shape (Galdames & Jaillet 2010), and measure what a conversion costs.")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=Parser)
+
+    def method_options(p):
+        p.add_argument("--method", choices=sorted(METHODS), default="tangent-planes",
+                       help="where dual vertices go (default: tangent-planes)")
+        p.add_argument("--w", type=float, default=DEFAULT_W,
+                       help=f"smoothness w of eq. (15) (default {DEFAULT_W:.6f}, exact on spheres)")
+
+    for name, what in (("to-simplex", "triangulations to simplex meshes (quads are triangulated first)"),
+                       ("to-triangles", "simplex meshes to triangulations")):
+        p = commands.add_parser(name, help=f"convert {what}", description=f"Convert {what}. "
+                                f"Files: {', '.join(FORMATS)}. Output vertex i is dual element i.")
+        p.add_argument("inputs", nargs="+", metavar="IN")
+        p.add_argument("-o", "--output", required=True, metavar="OUT",
+                       help="output file, or a folder (ending in /) for several inputs")
+        p.add_argument("--object", metavar="NAME", help="object to read from a .blend input")
+        method_options(p)
+
+    p = commands.add_parser("cycle", help="run the paper's chain TM1 -> SM1 -> TM2 -> … (Figure 6)",
+                            description="Convert back and forth N times and report the mean point-to-point "
+                            "error of every TM(k+1) against TM1 and SM(k) against SM1, as fractions of the "
+                            "first meshes' bounding-box diagonals.")
+    p.add_argument("input", metavar="IN")
+    p.add_argument("--cycles", type=int, required=True, metavar="N")
+    p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-' for stdout)")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.add_argument("--object", metavar="NAME")
+    method_options(p)
+
+    p = commands.add_parser("compare", help="surface distance from A to B (the paper's Table 1 measure)",
+                            description="Sample surface A and measure the distance to surface B: min, max, "
+                            "mean and RMS as ratios of A's bounding-box diagonal.")
+    p.add_argument("a", metavar="A")
+    p.add_argument("b", metavar="B")
+    p.add_argument("--samples", type=int, default=None, help="face samples on A (default max(10 F, 100000))")
+    p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-' for stdout)")
+
+    p = commands.add_parser("inspect", help="what a mesh is: kind, counts, genus, boundary, simplex angles",
+                            description="Describe a mesh: kind (triangulation, simplex, other), counts, "
+                            "components, boundary loops, genus, Euler characteristic, non-manifold elements.")
+    p.add_argument("input", metavar="IN")
+    p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-' for stdout)")
+    p.add_argument("--object", metavar="NAME")
+    return parser
+
+
+def main(argv):
+    """Run the command line ``argv`` (without the program name); returns the exit status."""
+    try:
+        args = build_parser().parse_args(argv)
+    except UsageError as error:
+        print(f"{PROG}: error: {error}", file=sys.stderr)
+        return 2
+    except SystemExit as done:  # --help
+        return int(done.code or 0)
+    try:
+        return COMMANDS[args.command](args)
+    except UsageError as error:
+        print(f"{PROG}: error: {error}", file=sys.stderr)
+        return 2
+    except (FileError, MeshError, InputError) as error:
+        print(f"{PROG}: error: {error}", file=sys.stderr)
+    except Exception as error:  # never a traceback for a user's run
+        print(f"{PROG}: error: internal error ({type(error).__name__}: {error})", file=sys.stderr)
+    return 1
+
+
+class InputError(Exception):
+    """An input or output problem found while planning, before any work."""
+
+
+def about(path, error):
+    return InputError(f"{path}: {error}")
+
+
+def check_method(args):
+    if not (np.isfinite(args.w) and args.w >= 0):
+        raise UsageError(f"--w must be a finite number >= 0, got {args.w}")
+
+
+def plan_conversions(args, direction):
+    """[(input, output)] for a conversion command, validated before anything is written."""
+    folder_mode = len(args.inputs) > 1 or args.output.endswith(("/", os.sep)) or os.path.isdir(args.output)
+    triangles_out = direction == TO_TRIANGLES
+    inputs = [os.path.abspath(p) for p in args.inputs]
+    if folder_mode:
+        folder = os.path.abspath(args.output)
+        if not os.path.isdir(folder):
+            raise InputError(f"{args.output}: the output folder does not exist")
+        plan = []
+        for path in inputs:
+            stem, ext = os.path.splitext(os.path.basename(path))
+            ext = ext.lower()
+            if ext == ".stl" and not triangles_out:
+                ext = ".ply"
+            plan.append((path, os.path.join(folder, stem + (ext if ext in FORMATS else ".ply"))))
+    else:
+        try:
+            check_writable(args.output, triangles_only=triangles_out)
+        except FileError as error:
+            raise about(args.output, error) from None
+        plan = [(inputs[0], os.path.abspath(args.output))]
+    outputs = [out for _, out in plan]
+    for out in outputs:
+        if out in inputs:
+            raise InputError(f"{out}: the output path is an input; refusing to overwrite it")
+        if outputs.count(out) > 1:
+            raise InputError(f"{out}: several inputs would be written to this one output")
+    return plan
+
+
+def convert_command(args):
+    check_method(args)
+    direction = TO_SIMPLEX if args.command == "to-simplex" else TO_TRIANGLES
+    plan = plan_conversions(args, direction)
+    method = METHODS[args.method]
+    failed = 0
+    for source, target in plan:
+        try:
+            extension_of(source)
+            with imported_mesh(source, args.object) as mesh:
+                name = os.path.splitext(os.path.basename(target))[0]
+                conversion = CONVERTERS[direction](mesh, name, method, args.w)
+            try:
+                write_mesh(conversion.mesh, target, {"simplex_dual_source": source,
+                                                     "simplex_dual_method": method, "simplex_dual_w": args.w})
+            finally:
+                bpy.data.meshes.remove(conversion.mesh)
+            notes = f" ({', '.join(conversion.notes)})" if conversion.notes else ""
+            print(f"{source} -> {target}{notes}")
+        except (FileError, MeshError) as error:
+            if len(plan) == 1:
+                raise about(source, error) from None
+            print(f"{PROG}: error: {source}: {error}", file=sys.stderr)
+            failed += 1
+    return 1 if failed else 0
+
+
+def read_arrays(path, object_name=None, triangulate=False):
+    """(points (n, 3), corner_verts, face_offsets[, split count]) of a mesh file."""
+    try:
+        extension_of(path)
+        with imported_mesh(path, object_name) as mesh:
+            points = mesh_points(mesh)
+            if len(mesh.polygons) == 0:
+                raise MeshError("empty", "the mesh has no faces")
+            if triangulate:
+                F, split = triangulated_polygons(mesh)
+                return points, F, split
+            return (points, *mesh_polygons(mesh))
+    except (FileError, MeshError) as error:
+        raise about(path, error) from None
+
+
+def write_json(destination, data):
+    text = json.dumps(data, indent=2) + "\n"
+    if destination == "-":
+        sys.stdout.write(text)
+        return
+    folder = os.path.dirname(os.path.abspath(destination))
+    if not os.path.isdir(folder):
+        raise InputError(f"{destination}: the output folder does not exist")
+    fd, temporary = tempfile.mkstemp(prefix=".simplex_dual-", suffix=".json", dir=folder)
+    try:
+        with os.fdopen(fd, "w") as stream:
+            stream.write(text)
+        os.replace(temporary, destination)
+    finally:
+        if os.path.exists(temporary):
+            os.remove(temporary)
+
+
+def check_json_target(args, inputs):
+    if args.json and args.json != "-":
+        target = os.path.abspath(args.json)
+        if target in [os.path.abspath(p) for p in inputs]:
+            raise InputError(f"{args.json}: the output path is an input; refusing to overwrite it")
+        if not os.path.isdir(os.path.dirname(target)):
+            raise InputError(f"{args.json}: the output folder does not exist")
+
+
+def cycle_command(args):
+    check_method(args)
+    if args.cycles < 1:
+        raise UsageError("--cycles must be at least 1")
+    check_json_target(args, [args.input])
+    V, F, _ = read_arrays(args.input, args.object, triangulate=True)
+    progress = Progress(sys.stderr, os.path.basename(args.input), quiet=args.quiet or args.cycles < 10)
+    try:
+        rows = cycle_errors(V, F, args.cycles, METHODS[args.method], args.w, progress)
+    except MeshError as error:
+        raise about(args.input, error) from None
+    data = {"method": args.method, "w": args.w, "input": args.input, "cycles": rows}
+    if args.json:
+        write_json(args.json, data)
+    else:
+        print("cycle  triangulation_error  simplex_error")
+        for row in rows:
+            print(f"{row['cycle']:5d}  {row['triangulation_error']:19.6e}  {row['simplex_error']:13.6e}")
+    return 0
+
+
+def compare_command(args):
+    check_json_target(args, [args.a, args.b])
+    A, B = read_arrays(args.a), read_arrays(args.b)
+    summary = surface_distance(A, B, args.samples)
+    summary.pop("vertex_distances")
+    data = {"a": args.a, "b": args.b, **summary}
+    if args.json:
+        write_json(args.json, data)
+    else:
+        print("  ".join(f"{key} {data[key]:.6g}" for key in ("min", "max", "mean", "rms")) +
+              f"  (ratios of A's bounding-box diagonal {data['diagonal']:.6g}; {data['samples']} samples)")
+    return 0
+
+
+def inspect_arrays(points, corner_verts, face_offsets):
+    """The ``inspect`` dict of a mesh given as arrays (shared with the sidebar panel)."""
+    stats = mesh_statistics(points.shape[0], corner_verts, face_offsets)
+    stats.pop("problem_edges")
+    stats.pop("problem_vertices")
+    if stats["kind"] == "simplex":
+        topology = DualTopology.from_simplex(corner_verts, face_offsets, points.shape[0])
+        angle = simplex_geometry(points, topology.neighbours).angle
+        angle = angle[np.isfinite(angle)]
+        stats["simplex_angle"] = {"min": float(angle.min()), "max": float(angle.max()),
+                                  "mean": float(angle.mean()), "std": float(angle.std()), "unit": "radian"}
+    return stats
+
+
+def inspect_command(args):
+    check_json_target(args, [args.input])
+    stats = {"input": args.input, **inspect_arrays(*read_arrays(args.input, args.object))}
+    if args.json:
+        write_json(args.json, stats)
+    else:
+        for key, value in stats.items():
+            print(f"{key}: {value}")
+    return 0
+
+
+COMMANDS = {"to-simplex": convert_command, "to-triangles": convert_command,
+            "cycle": cycle_command, "compare": compare_command, "inspect": inspect_command}

@@ -1,0 +1,106 @@
+"""What the sidebar shows: cached mesh statistics and the round-trip check."""
+
+import bpy
+import numpy as np
+from bpy.props import FloatProperty, IntProperty, StringProperty
+
+from ..core import MeshError, mesh_statistics
+from .convert import CORE_METHOD
+from .evaluation import round_trip_of_arrays, surface_distance
+from .mesh_data import mesh_points, mesh_polygons
+from .problems import remember_indices
+
+_stats = {}  # object name -> statistics of its mesh, dropped when its geometry changes
+
+
+def statistics_of(obj):
+    """Cached :func:`core.mesh_statistics` of a mesh object in Object Mode."""
+    key = (obj.name, obj.data.name, len(obj.data.vertices), len(obj.data.polygons))
+    cached = _stats.get(obj.name)
+    if cached is None or cached[0] != key:
+        stats = mesh_statistics(len(obj.data.vertices), *mesh_polygons(obj.data))
+        _stats[obj.name] = cached = (key, stats)
+    return cached[1]
+
+
+def forget_changed(scene, depsgraph):
+    for update in depsgraph.updates:
+        if update.is_updated_geometry and isinstance(update.id, bpy.types.Object):
+            _stats.pop(update.id.original.name, None)
+
+
+class OBJECT_OT_simplex_dual_select_non_manifold(bpy.types.Operator):
+    """Select the non-manifold or inconsistently oriented elements of the active mesh in Edit Mode"""
+
+    bl_idname = "object.simplex_dual_select_non_manifold"
+    bl_label = "Select Non-Manifold"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        return obj is not None and obj.type == "MESH" and context.mode == "OBJECT"
+
+    def execute(self, context):
+        obj = context.active_object
+        stats = statistics_of(obj)
+        if stats["problem_edges"].size:
+            remember_indices(obj, "EDGE", stats["problem_edges"], "non-manifold or inconsistently oriented edges")
+        elif stats["problem_vertices"].size:
+            remember_indices(obj, "VERT", stats["problem_vertices"], "non-manifold vertices")
+        else:
+            self.report({"INFO"}, f"{obj.name} has no non-manifold elements")
+            return {"CANCELLED"}
+        return bpy.ops.mesh.simplex_dual_select_problems()
+
+
+class OBJECT_OT_simplex_dual_round_trip(bpy.types.Operator):
+    """Convert the active mesh to its dual and back, and measure the distance to the original"""
+
+    bl_idname = "object.simplex_dual_round_trip"
+    bl_label = "Round Trip Check"
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        return obj is not None and obj.type == "MESH" and context.mode == "OBJECT"
+
+    def execute(self, context):
+        obj = context.active_object
+        settings = context.scene.simplex_dual
+        points, corner_verts, offsets = mesh_points(obj.data), *mesh_polygons(obj.data)
+        try:
+            original, back = round_trip_of_arrays(points, corner_verts, offsets,
+                                                  CORE_METHOD[settings.method], settings.w)
+        except MeshError as error:
+            self.report({"ERROR"}, f"{obj.name}: {error}.")
+            return {"CANCELLED"}
+        summary = surface_distance(original, back)
+        settings.check_object = obj.name
+        settings.check_max, settings.check_mean, settings.check_rms = (
+            100 * summary["max"], 100 * summary["mean"], 100 * summary["rms"])
+        settings.check_samples = summary["samples"]
+        self.report({"INFO"}, f"{obj.name}: max {settings.check_max:.4f} %, mean {settings.check_mean:.4f} %, "
+                              f"RMS {settings.check_rms:.4f} % of the bounding-box diagonal")
+        return {"FINISHED"}
+
+
+CLASSES = (OBJECT_OT_simplex_dual_select_non_manifold, OBJECT_OT_simplex_dual_round_trip)
+
+CHECK_PROPERTIES = {
+    "check_object": StringProperty(name="Checked Object"),
+    "check_max": FloatProperty(name="Max", precision=4, subtype="PERCENTAGE"),
+    "check_mean": FloatProperty(name="Mean", precision=4, subtype="PERCENTAGE"),
+    "check_rms": FloatProperty(name="RMS", precision=4, subtype="PERCENTAGE"),
+    "check_samples": IntProperty(name="Samples"),
+}
+
+
+def register():
+    bpy.app.handlers.depsgraph_update_post.append(forget_changed)
+
+
+def unregister():
+    if forget_changed in bpy.app.handlers.depsgraph_update_post:
+        bpy.app.handlers.depsgraph_update_post.remove(forget_changed)
+    _stats.clear()
