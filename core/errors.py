@@ -23,7 +23,7 @@ class MeshError(ValueError):
 def _refuse(kind, what, shown, domain):
     preview = ", ".join(str(tuple(int(v) for v in x)) if np.ndim(x) else str(int(x)) for x in shown[:5])
     more = ", …" if len(shown) > 5 else ""
-    raise MeshError(kind, f"{len(shown)} {what} ({preview}{more})", shown, domain)
+    raise MeshError(kind, f"{what} ({len(shown)}: {preview}{more})", shown, domain)
 
 
 def refuse_if(mask_or_indices, kind, what, domain="VERT"):

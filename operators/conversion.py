@@ -12,7 +12,8 @@ TO_TRIANGLES = "to_triangles"
 
 # Attribute names are part of the file contract (PLY keeps them).
 LEAD_FACE = "simplex_lead_face"
-DUAL_INDEX = "dual_index"
+POINT_DUAL = "point_dual_index"   # simplex vertex -> its triangle (-1: helper); triangulation vertex -> its face
+FACE_DUAL = "face_dual_index"     # simplex face -> its triangulation vertex; triangle -> its simplex vertex
 ROLE = "simplex_role"            # 0 triangle dual, 1 boundary midpoint, 2 boundary corner
 ANGLE = "simplex_angle"
 METRIC = "simplex_metric"
@@ -59,12 +60,12 @@ def write_simplex_attributes(mesh, sm):
     dual[topology.triangle_vertex] = np.arange(topology.n_triangles)
     geometry = simplex_geometry(sm.points, topology.neighbours)
     set_attribute(mesh, LEAD_FACE, "POINT", sm.lead_face.astype(np.int32))
-    set_attribute(mesh, DUAL_INDEX, "POINT", dual)
+    set_attribute(mesh, POINT_DUAL, "POINT", dual)
     set_attribute(mesh, ROLE, "POINT", role)
     set_attribute(mesh, ANGLE, "POINT", np.nan_to_num(geometry.angle))
     set_attribute(mesh, METRIC, "POINT", np.nan_to_num(geometry.metric))
     set_attribute(mesh, RADIUS, "POINT", np.nan_to_num(geometry.radius))
-    set_attribute(mesh, DUAL_INDEX, "FACE", sm.source_vertex.astype(np.int32))
+    set_attribute(mesh, FACE_DUAL, "FACE", sm.source_vertex.astype(np.int32))
 
 
 def triangles_from_mesh(mesh, name, method, w):
@@ -81,8 +82,8 @@ def triangles_from_mesh(mesh, name, method, w):
                             "the mesh is a triangulation, not a simplex mesh (convert it to a simplex mesh instead)")
         raise
     result = new_mesh(name, tm.vertices, tm.triangles.ravel(), np.arange(0, tm.triangles.size + 1, 3))
-    set_attribute(result, DUAL_INDEX, "FACE", tm.source_vertex.astype(np.int32))
-    set_attribute(result, DUAL_INDEX, "POINT", np.arange(tm.vertices.shape[0], dtype=np.int32))
+    set_attribute(result, FACE_DUAL, "FACE", tm.source_vertex.astype(np.int32))
+    set_attribute(result, POINT_DUAL, "POINT", np.arange(tm.vertices.shape[0], dtype=np.int32))
     notes = [f"dropped {tm.dropped_vertices} loose vertices"] if tm.dropped_vertices else []
     return Conversion(result, notes, len(mesh.polygons))
 

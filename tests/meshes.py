@@ -1,5 +1,7 @@
 """Meshes generated in numpy for tests that must run without ../shared or Blender."""
 
+import pathlib
+
 import numpy as np
 
 
@@ -40,3 +42,38 @@ def torus_grid(nu, nv, R=1.0, r=0.35, closed_v=True):
         a, b, c, d = i0[:, :-1], i1[:, :-1], i1[:, 1:], i0[:, 1:]
     F = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3), np.stack([a, c, d], -1).reshape(-1, 3)])
     return V.reshape(-1, 3), F
+
+
+def two_components():
+    """An icosphere and a torus side by side: (V, F), 2 components, genus 0 and 1."""
+    V1, F1 = icosphere(2)
+    V2, F2 = torus_grid(16, 8)
+    return np.concatenate([V1, V2 + [3.0, 0, 0]]), np.concatenate([F1, F2 + len(V1)])
+
+
+def open_cap(level=3, z_cut=0.5):
+    """An icosphere with the triangles above ``z_cut`` removed: one boundary loop."""
+    V, F = icosphere(level)
+    keep = V[F][:, :, 2].max(axis=1) < z_cut
+    F = F[keep]
+    used = np.unique(F)
+    remap = np.full(len(V), -1)
+    remap[used] = np.arange(len(used))
+    return V[used], remap[F]
+
+
+def write_ply(path, V, faces):
+    """ASCII PLY with (n, 3) vertices and a list of faces (each a sequence of indices)."""
+    lines = ["ply", "format ascii 1.0", f"element vertex {len(V)}", "property float x", "property float y",
+             "property float z", f"element face {len(faces)}", "property list uchar int vertex_indices",
+             "end_header"]
+    lines += [" ".join(f"{x:.9g}" for x in v) for v in V]
+    lines += [" ".join(map(str, [len(f), *f])) for f in faces]
+    pathlib.Path(path).write_text("\n".join(lines) + "\n")
+
+
+def write_obj(path, V, faces):
+    """Wavefront OBJ with (n, 3) vertices and faces (1-based on disk)."""
+    lines = [f"v {x:.9g} {y:.9g} {z:.9g}" for x, y, z in V]
+    lines += ["f " + " ".join(str(i + 1) for i in f) for f in faces]
+    pathlib.Path(path).write_text("\n".join(lines) + "\n")

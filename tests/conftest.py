@@ -1,0 +1,88 @@
+"""Test set-up shared by every test module.
+
+* ``simplex_dual`` is importable from the source tree (core tests need no Blender).
+* ``BLENDER_USER_RESOURCES`` points at a temporary folder before anything imports
+  bpy, in this process and in the subprocesses the CLI tests start, so no test ever
+  touches a real Blender profile.
+* Blender tests use the *installed* extension: the zip is built with Blender's own
+  tool and installed with ``bpy.ops.extensions.package_install_files``.
+"""
+
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+SHARED_MESHES = ROOT.parent / "shared" / "data" / "meshes"
+EXTENSION_MODULE = "bl_ext.user_default.simplex_dual"
+
+_scratch = pathlib.Path(tempfile.mkdtemp(prefix="simplex_dual_tests_"))
+(_scratch / "import").mkdir()
+os.symlink(ROOT, _scratch / "import" / "simplex_dual")
+sys.path.insert(0, str(_scratch / "import"))
+os.environ["BLENDER_USER_RESOURCES"] = str(_scratch / "blender_user")
+os.environ["SIMPLEX_DUAL_IMPORT_PATH"] = str(_scratch / "import")
+
+
+def pytest_sessionfinish(session, exitstatus):
+    shutil.rmtree(_scratch, ignore_errors=True)
+
+
+def shared_mesh(name):
+    """Path of a mesh in ../shared/data/meshes, or skip the test where it is absent."""
+    path = SHARED_MESHES / name
+    if not path.is_file():
+        pytest.skip(f"{path} is not available here")
+    return path
+
+
+@pytest.fixture(scope="session")
+def extension_zip():
+    """The extension zip, built by Blender's extension tool from this source tree."""
+    import bpy
+
+    tool = pathlib.Path(bpy.__file__).parent / "5.0/scripts/addons_core/bl_pkg/cli/blender_ext.py"
+    out = _scratch / "dist"
+    out.mkdir(exist_ok=True)
+    subprocess.run([sys.executable, str(tool), "build", "--source-dir", str(ROOT), "--output-dir", str(out)],
+                   check=True, capture_output=True)
+    (zip_path,) = out.glob("simplex_dual-*.zip")
+    return zip_path
+
+
+@pytest.fixture(scope="session")
+def installed(extension_zip):
+    """The installed extension module (bl_ext.user_default.simplex_dual), enabled."""
+    import importlib
+
+    import bpy
+
+    result = bpy.ops.extensions.package_install_files(
+        filepath=str(extension_zip), repo="user_default", enable_on_install=True)
+    assert result == {"FINISHED"}
+    return importlib.import_module(EXTENSION_MODULE)
+
+
+@pytest.fixture
+def scene(installed):
+    """An empty scene with the extension enabled (reset before every Blender test)."""
+    import addon_utils
+    import bpy
+
+    bpy.ops.wm.read_homefile(use_empty=True)
+    if not addon_utils.check(EXTENSION_MODULE)[1]:
+        addon_utils.enable(EXTENSION_MODULE, default_set=True)
+    return bpy.context.scene
+
+
+def run_cli(*args, cwd=None):
+    """Run ``python -m simplex_dual`` as a subprocess; returns CompletedProcess (text)."""
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.environ["SIMPLEX_DUAL_IMPORT_PATH"] + os.pathsep + env.get("PYTHONPATH", "")
+    return subprocess.run([sys.executable, "-m", "simplex_dual", *map(str, args)], cwd=cwd, env=env,
+                          capture_output=True, text=True, timeout=600)

@@ -1,0 +1,93 @@
+"""Simplex geometry (eqs. 2-5), mesh statistics and the distance helpers, without Blender."""
+
+import numpy as np
+import pytest
+
+from simplex_dual.core import (DualTopology, bounding_box_diagonal, distance_summary, mesh_statistics,
+                               rebuild_points, sample_surface, simplex_geometry, to_simplex)
+from simplex_dual.core.simplex_geometry import height_from_angle
+from simplex_dual.core.surface_distance import fan_triangles
+from simplex_dual.tests.meshes import icosphere, open_cap, torus_grid, two_components
+
+
+@pytest.mark.parametrize("mesh", [icosphere(3), torus_grid(20, 9), open_cap()], ids=["sphere", "torus", "cap"])
+def test_rebuilding_every_vertex_from_its_simplex_parameters(mesh):
+    V, F = mesh
+    V = V + 0.03 * np.random.default_rng(0).standard_normal(V.shape)
+    sm = to_simplex(V, F)
+    geometry = simplex_geometry(sm.points, sm.topology.neighbours)
+    rebuilt = rebuild_points(sm.points, sm.topology.neighbours, geometry)
+    has = sm.topology.neighbours[:, 0] >= 0
+    scale = bounding_box_diagonal(sm.points)
+    assert np.abs(rebuilt[has] - sm.points[has]).max() <= 1e-9 * scale
+    np.testing.assert_allclose(geometry.metric[has].sum(axis=1), 1.0)
+    assert np.isnan(geometry.angle[~has]).all()       # boundary corners have 2 neighbours
+
+
+def test_simplex_angle_is_continuous_across_flat_and_has_the_height_sign():
+    neighbours = np.array([[1, 2, 3]] + [[-1] * 3] * 3)
+    triangle = np.array([[1.0, 0, 0], [-0.5, 0.8, 0], [-0.5, -0.8, 0]])
+    for height in (1e-9, -1e-9, 0.3, -0.3):
+        points = np.concatenate([[[0.05, 0.02, height]], triangle])
+        g = simplex_geometry(points, neighbours)
+        assert np.sign(g.angle[0]) == np.sign(height)
+        assert abs(g.angle[0]) < np.pi / 2
+        assert height_from_angle(g.radius[:1], g.distance[:1], g.angle[:1])[0] == pytest.approx(height, abs=1e-15)
+
+
+def test_mean_curvature_estimate_on_a_sphere():
+    V, F = icosphere(4)
+    sm = to_simplex(V, F)
+    curvature = simplex_geometry(sm.points, sm.topology.neighbours).mean_curvature
+    assert np.median(curvature) == pytest.approx(1.0, rel=0.05)
+
+
+@pytest.mark.parametrize("mesh, expected", [
+    (icosphere(2), dict(components=1, boundary_loops=0, genus=0, euler=2)),
+    (torus_grid(12, 7), dict(components=1, boundary_loops=0, genus=1, euler=0)),
+    (torus_grid(12, 7, closed_v=False), dict(components=1, boundary_loops=2, genus=0, euler=0)),
+    (open_cap(), dict(components=1, boundary_loops=1, genus=0, euler=1)),
+    (two_components(), dict(components=2, boundary_loops=0, genus=1, euler=2)),
+], ids=["sphere", "torus", "tube", "cap", "two"])
+def test_statistics_of_triangulations_and_their_duals(mesh, expected):
+    V, F = mesh
+    stats = mesh_statistics(len(V), F.ravel(), np.arange(0, F.size + 1, 3))
+    assert stats["kind"] == "triangulation"
+    assert {k: stats[k] for k in expected} == expected
+    sm = to_simplex(V, F)
+    dual = mesh_statistics(len(sm.points), sm.corner_verts, sm.face_offsets)
+    assert dual["kind"] == "simplex"
+    assert {k: dual[k] for k in expected} == expected
+
+
+def test_statistics_describe_bad_meshes_instead_of_refusing():
+    V = np.zeros((6, 3))
+    F = np.array([[0, 1, 2], [1, 0, 3], [0, 1, 4], [2, 3, 4]])
+    stats = mesh_statistics(len(V), F.ravel(), np.arange(0, F.size + 1, 3))
+    assert stats["kind"] == "other" and stats["non_manifold_edges"] == 1 and stats["loose_vertices"] == 1
+    np.testing.assert_array_equal(stats["problem_edges"], [[0, 1]])
+    quads = mesh_statistics(4, np.arange(4), np.array([0, 4]))
+    assert quads["kind"] == "other" and "not a simplex mesh" in quads["why"]
+
+
+def test_surface_samples_are_area_uniform_and_the_summary_is_a_ratio():
+    V, F = icosphere(3)
+    points, triangle = sample_surface(V, F, 50_000, seed=1)
+    assert len(points) == pytest.approx(50_000, rel=0.02)
+    assert np.abs(np.linalg.norm(points, axis=1) - 1).max() < 0.02
+    assert (np.bincount(triangle, minlength=len(F)) > 0).all()
+    summary = distance_summary(np.array([0.0, 2.0]), np.array([4.0]), 2.0)
+    assert (summary["min"], summary["max"], summary["mean"], summary["rms"]) == (0.0, 2.0, 0.5, np.sqrt(2) / 2)
+
+
+def test_fan_triangles_cover_polygons():
+    cv = np.array([0, 1, 2, 3, 4, 5, 6, 7, 8])
+    np.testing.assert_array_equal(fan_triangles(cv, np.array([0, 3, 9])),
+                                  [[0, 1, 2], [3, 4, 5], [3, 5, 6], [3, 6, 7], [3, 7, 8]])
+
+
+def test_topology_of_open_cap_has_alternating_boundary():
+    V, F = open_cap()
+    topology = DualTopology.from_triangles(F)
+    assert len(topology.boundary_edges) == len(topology.boundary_vertices)
+    np.testing.assert_array_equal(np.sort(np.unique(topology.boundary_edges)), topology.boundary_vertices)
