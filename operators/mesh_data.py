@@ -3,6 +3,8 @@
 import bpy
 import numpy as np
 
+from ..core import mesh_statistics
+
 
 def mesh_points(mesh):
     """(n, 3) float64 vertex positions."""
@@ -73,19 +75,46 @@ def triangulated_polygons(mesh):
     """(F (m, 3) int64, number of faces that were split) for any polygon mesh.
 
     Triangles are returned as they are; quads and n-gons are split with
-    ``bmesh.ops.triangulate`` (beauty), which keeps vertex indices.
+    ``bmesh.ops.triangulate`` (beauty), which keeps vertex indices. Where beauty puts
+    a diagonal on an edge the mesh already has (Suzanne has such a pair of quads
+    around a valence-2 vertex), those quads are split along their other diagonal.
     """
     corner_verts, offsets = mesh_polygons(mesh)
     sizes = np.diff(offsets)
-    if (sizes == 3).all():
+    split = int(np.count_nonzero(sizes != 3))
+    if split == 0:
         return corner_verts.reshape(-1, 3), 0
+    F = bmesh_triangulate(mesh, {})
+    n = len(mesh.vertices)
+    stats = mesh_statistics(n, F.ravel(), np.arange(0, F.size + 1, 3))
+    if stats["non_manifold_edges"]:
+        bad = {tuple(e) for e in stats["problem_edges"].tolist()}
+        fixed_quads = {}
+        for face in np.flatnonzero(sizes == 4):
+            q = corner_verts[offsets[face]:offsets[face] + 4].tolist()
+            if tuple(sorted((q[1], q[3]))) in bad:
+                fixed_quads[int(face)] = "FIXED"            # split 0-2 instead of 1-3
+            elif tuple(sorted((q[0], q[2]))) in bad:
+                fixed_quads[int(face)] = "FIXED_ALTERNATE"  # split 1-3 instead of 0-2
+        if fixed_quads:
+            F = bmesh_triangulate(mesh, fixed_quads)
+    return F, split
+
+
+def bmesh_triangulate(mesh, quad_methods):
+    """Triangles of ``mesh`` by bmesh: beauty, except faces given in ``quad_methods`` {index: method}."""
     import bmesh
 
     bm = bmesh.new()
     try:
         bm.from_mesh(mesh)
-        bmesh.ops.triangulate(bm, faces=[f for f in bm.faces if len(f.verts) > 3],
-                              quad_method="BEAUTY", ngon_method="BEAUTY")
+        bm.faces.ensure_lookup_table()
+        groups = {}
+        for face in bm.faces:
+            if len(face.verts) > 3:
+                groups.setdefault(quad_methods.get(face.index, "BEAUTY"), []).append(face)
+        for method, faces in groups.items():
+            bmesh.ops.triangulate(bm, faces=faces, quad_method=method, ngon_method="BEAUTY")
         triangulated = bpy.data.meshes.new("simplex_dual_triangulated")
         try:
             bm.to_mesh(triangulated)
@@ -94,7 +123,7 @@ def triangulated_polygons(mesh):
             bpy.data.meshes.remove(triangulated)
     finally:
         bm.free()
-    return cv.reshape(-1, 3), int(np.count_nonzero(sizes != 3))
+    return cv.reshape(-1, 3)
 
 
 def object_mesh(obj, depsgraph, evaluated):

@@ -1,5 +1,6 @@
 """Remember the elements a refused conversion named, and select them in Edit Mode."""
 
+import bmesh
 import bpy
 import numpy as np
 
@@ -41,39 +42,35 @@ class MESH_OT_simplex_dual_select_problems(bpy.types.Operator):
     def execute(self, context):
         obj = context.active_object
         domain, indices, message = problem_of(obj)
-        if context.mode != "OBJECT":
-            bpy.ops.object.mode_set(mode="OBJECT")
+        if context.mode != "EDIT_MESH":
+            bpy.ops.object.mode_set(mode="EDIT")
+        bpy.ops.mesh.select_mode(type=domain)
+        bpy.ops.mesh.select_all(action="DESELECT")
         count = select_elements(obj.data, domain, indices)
-        context.tool_settings.mesh_select_mode = (domain == "VERT", domain == "EDGE", domain == "FACE")
-        bpy.ops.object.mode_set(mode="EDIT")
         self.report({"INFO"}, f"Selected {count}: {message}")
         return {"FINISHED"}
 
 
 def select_elements(mesh, domain, indices):
-    """Make exactly ``indices`` of ``domain`` selected (vertex pairs for edges); returns the count."""
-    nv, ne, nf = len(mesh.vertices), len(mesh.edges), len(mesh.polygons)
-    vert = np.zeros(nv, dtype=bool)
-    edge = np.zeros(ne, dtype=bool)
-    face = np.zeros(nf, dtype=bool)
+    """Select ``indices`` of ``domain`` (vertex pairs for edges) in an edit mesh; returns the count.
+
+    Only the offending elements are visited (a handful), never the whole mesh.
+    """
+    bm = bmesh.from_edit_mesh(mesh)
+    bm.verts.ensure_lookup_table()
+    bm.faces.ensure_lookup_table()
     if domain == "EDGE":
-        pairs = np.empty(2 * ne, dtype=np.int32)
-        mesh.edges.foreach_get("vertices", pairs)
-        pairs = np.sort(pairs.reshape(-1, 2), axis=1).astype(np.int64)
-        wanted = np.sort(np.asarray(indices, dtype=np.int64).reshape(-1, 2), axis=1)
-        edge = np.isin(pairs[:, 0] * nv + pairs[:, 1], wanted[:, 0] * nv + wanted[:, 1])
-        vert[pairs[edge].ravel()] = True
-        count = int(edge.sum())
+        chosen = [bm.edges.get((bm.verts[int(a)], bm.verts[int(b)])) for a, b in np.asarray(indices).reshape(-1, 2)]
     elif domain == "FACE":
-        face[indices[indices < nf]] = True
-        count = int(face.sum())
+        chosen = [bm.faces[int(i)] for i in indices if 0 <= i < len(bm.faces)]
     else:
-        vert[indices[indices < nv]] = True
-        count = int(vert.sum())
-    mesh.vertices.foreach_set("select", vert)
-    mesh.edges.foreach_set("select", edge)
-    mesh.polygons.foreach_set("select", face)
-    return count
+        chosen = [bm.verts[int(i)] for i in indices if 0 <= i < len(bm.verts)]
+    chosen = [element for element in chosen if element is not None]
+    for element in chosen:
+        element.select_set(True)
+    bm.select_flush_mode()
+    bmesh.update_edit_mesh(mesh)
+    return len(chosen)
 
 
 CLASSES = (MESH_OT_simplex_dual_select_problems,)

@@ -46,7 +46,7 @@ def extension_zip():
     """The extension zip, built by Blender's extension tool from this source tree."""
     import bpy
 
-    tool = pathlib.Path(bpy.__file__).parent / "5.0/scripts/addons_core/bl_pkg/cli/blender_ext.py"
+    tool = pathlib.Path(bpy.utils.system_resource("SCRIPTS")) / "addons_core/bl_pkg/cli/blender_ext.py"
     out = _scratch / "dist"
     out.mkdir(exist_ok=True)
     subprocess.run([sys.executable, str(tool), "build", "--source-dir", str(ROOT), "--output-dir", str(out)],
