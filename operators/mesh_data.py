@@ -95,7 +95,7 @@ def triangulated_polygons(mesh):
             if tuple(sorted((q[1], q[3]))) in bad:
                 fixed_quads[int(face)] = "FIXED"            # split 0-2 instead of 1-3
             elif tuple(sorted((q[0], q[2]))) in bad:
-                fixed_quads[int(face)] = "FIXED_ALTERNATE"  # split 1-3 instead of 0-2
+                fixed_quads[int(face)] = "ALTERNATE"  # split 1-3 instead of 0-2
         if fixed_quads:
             F = bmesh_triangulate(mesh, fixed_quads)
     return F, split
