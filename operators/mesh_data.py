@@ -9,18 +9,26 @@ from ..core import mesh_statistics
 def mesh_points(mesh):
     """(n, 3) float64 vertex positions."""
     co = np.empty(3 * len(mesh.vertices), dtype=np.float32)
-    mesh.vertices.foreach_get("co", co)
+    if co.size:  # an empty mesh has no position attribute at all
+        mesh.attributes["position"].data.foreach_get("vector", co)
     return co.reshape(-1, 3).astype(np.float64)
 
 
 def mesh_polygons(mesh):
-    """(corner_verts (k,) int64, face_offsets (f+1,) int64) of a mesh's faces."""
-    corner_verts = np.empty(len(mesh.loops), dtype=np.int32)
-    mesh.loops.foreach_get("vertex_index", corner_verts)
-    starts = np.empty(len(mesh.polygons), dtype=np.int32)
+    """(corner_verts (k,) int64, face_offsets (f+1,) int64) of a mesh's faces.
+
+    Through the generic attribute API (a copy, ~200x faster than ``loops.foreach_get``);
+    a mesh with 3 corners per face needs no offsets read at all.
+    """
+    k, f = len(mesh.loops), len(mesh.polygons)
+    corner_verts = np.empty(k, dtype=np.int32)
+    if k:
+        mesh.attributes[".corner_vert"].data.foreach_get("value", corner_verts)
+    if k == 3 * f:
+        return corner_verts.astype(np.int64), np.arange(0, k + 1, 3, dtype=np.int64)
+    starts = np.empty(f, dtype=np.int32)
     mesh.polygons.foreach_get("loop_start", starts)
-    offsets = np.append(starts, len(mesh.loops)).astype(np.int64)
-    return corner_verts.astype(np.int64), offsets
+    return corner_verts.astype(np.int64), np.append(starts, k).astype(np.int64)
 
 
 def new_mesh(name, points, corner_verts, face_offsets):
@@ -29,8 +37,10 @@ def new_mesh(name, points, corner_verts, face_offsets):
     mesh.vertices.add(points.shape[0])
     mesh.loops.add(corner_verts.size)
     mesh.polygons.add(face_offsets.size - 1)
-    mesh.vertices.foreach_set("co", np.ascontiguousarray(points, dtype=np.float32).ravel())
-    mesh.loops.foreach_set("vertex_index", corner_verts.astype(np.int32))
+    if points.size:
+        mesh.attributes["position"].data.foreach_set("vector", np.ascontiguousarray(points, dtype=np.float32).ravel())
+    if corner_verts.size:
+        mesh.attributes[".corner_vert"].data.foreach_set("value", corner_verts.astype(np.int32))
     mesh.polygons.foreach_set("loop_start", face_offsets[:-1].astype(np.int32))
     mesh.update(calc_edges=True)
     return mesh
