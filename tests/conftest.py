@@ -17,8 +17,7 @@ import tempfile
 
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-SHARED_MESHES = ROOT.parent / "shared" / "data" / "meshes"
+from helpers import ROOT  # tests/ is on sys.path under pytest
 EXTENSION_MODULE = "bl_ext.user_default.simplex_dual"
 
 _scratch = pathlib.Path(tempfile.mkdtemp(prefix="simplex_dual_tests_"))
@@ -31,14 +30,6 @@ os.environ["SIMPLEX_DUAL_IMPORT_PATH"] = str(_scratch / "import")
 
 def pytest_sessionfinish(session, exitstatus):
     shutil.rmtree(_scratch, ignore_errors=True)
-
-
-def shared_mesh(name):
-    """Path of a mesh in ../shared/data/meshes, or skip the test where it is absent."""
-    path = SHARED_MESHES / name
-    if not path.is_file():
-        pytest.skip(f"{path} is not available here")
-    return path
 
 
 @pytest.fixture(scope="session")
@@ -78,11 +69,3 @@ def scene(installed):
     if not addon_utils.check(EXTENSION_MODULE)[1]:
         addon_utils.enable(EXTENSION_MODULE, default_set=True)
     return bpy.context.scene
-
-
-def run_cli(*args, cwd=None):
-    """Run ``python -m simplex_dual`` as a subprocess; returns CompletedProcess (text)."""
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.environ["SIMPLEX_DUAL_IMPORT_PATH"] + os.pathsep + env.get("PYTHONPATH", "")
-    return subprocess.run([sys.executable, "-m", "simplex_dual", *map(str, args)], cwd=cwd, env=env,
-                          capture_output=True, text=True, timeout=600)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from simplex_dual.tests.meshes import icosphere, open_cap, torus_grid, two_components
+from meshes import icosphere, open_cap, torus_grid, two_components
 
 bpy = pytest.importorskip("bpy")
 

@@ -7,8 +7,8 @@ import os
 import numpy as np
 import pytest
 
-from simplex_dual.tests.conftest import run_cli, shared_mesh
-from simplex_dual.tests.meshes import icosphere, open_cap, torus_grid, write_obj, write_ply
+from helpers import run_cli, shared_mesh
+from meshes import icosphere, open_cap, torus_grid, write_obj, write_ply
 
 
 def digest(path):

@@ -5,7 +5,7 @@ import pytest
 
 from simplex_dual.core import (CENTER_OF_MASS, DualTopology, MeshError, simplex_points, to_simplex,
                                to_triangles, triangulation_points)
-from simplex_dual.tests.meshes import icosphere, open_cap, torus_grid, two_components
+from meshes import icosphere, open_cap, torus_grid, two_components
 
 
 def round_trip(V, F, **options):

@@ -7,7 +7,7 @@ from simplex_dual.core import (DualTopology, bounding_box_diagonal, distance_sum
                                rebuild_points, sample_surface, simplex_geometry, to_simplex)
 from simplex_dual.core.simplex_geometry import height_from_angle
 from simplex_dual.core.surface_distance import fan_triangles
-from simplex_dual.tests.meshes import icosphere, open_cap, torus_grid, two_components
+from meshes import icosphere, open_cap, torus_grid, two_components
 
 
 @pytest.mark.parametrize("mesh", [icosphere(3), torus_grid(20, 9), open_cap()], ids=["sphere", "torus", "cap"])

@@ -6,7 +6,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from simplex_dual.core import MeshError, mesh_statistics, to_simplex, to_triangles
-from simplex_dual.tests.meshes import icosphere, torus_grid
+from meshes import icosphere, torus_grid
 
 
 def relabel(V, F, rng):
