@@ -15,7 +15,7 @@ import numpy as np
 
 from .dual_topology import DualTopology
 from .errors import MeshError, refuse_if
-from .geometry import circumradius, cross, norm, normalize, scatter_sum, vertex_normals
+from .geometry import circumradius, cross, gather, norm, normalize, scatter_sum, vertex_normals
 from .tangent_planes import (DEFAULT_SHARPEN, DEFAULT_W, normalized_weights, tangent_plane_points,
                              tangential_sharpening)
 
@@ -81,19 +81,19 @@ def simplex_points(V, topology, method=TANGENT_PLANES, w=DEFAULT_W):
     check_method(method, w)
     Vt = np.ascontiguousarray(V.T)
     P = np.empty((3, topology.n_simplex_vertices))
-    P[:, topology.corner_vertex] = Vt[:, topology.boundary_vertices]
+    P[:, topology.corner_vertex] = gather(Vt, topology.boundary_vertices)
     faces = ((topology.triangle_vertex, topology.triangles),
              (topology.midpoint_vertex, topology.boundary_edges))
     if method == CENTER_OF_MASS:
         for target, face in faces:
-            P[:, target] = Vt[:, face.T].mean(axis=1)
+            P[:, target] = gather(Vt, face.T).mean(axis=1)
         return P.T
     normals, area = vertex_normals(Vt, topology.triangles, Vt.shape[1])
     for target, face in faces:
         if face.size:
             corners = face.T                                            # (L, f)
             alpha = normalized_weights(area[corners])                   # eq. 22
-            P[:, target] = tangent_plane_points(Vt[:, corners], normals[:, corners], alpha, w).T
+            P[:, target] = tangent_plane_points(gather(Vt, corners), gather(normals, corners), alpha, w).T
     return P.T
 
 
@@ -106,7 +106,7 @@ def simplex_normals_and_radii(Pt, topology):
     """
     nb = topology.neighbours
     has = nb[:, 0] >= 0
-    a, b, c = (Pt[:, nb[has, k]] for k in range(3))
+    a, b, c = (gather(Pt, nb[has, k]) for k in range(3))
     normals = np.zeros_like(Pt)
     radii = np.zeros(Pt.shape[1])
     normals[:, has] = normalize(cross(b - a, c - a))
@@ -128,7 +128,7 @@ def face_centroids(Pt, topology):
     """(3, N) mean of each simplex face's vertices; Pt (3, S)."""
     sizes = np.diff(topology.face_offsets)
     face = np.repeat(np.arange(sizes.size), sizes)
-    return scatter_sum(face, Pt[:, topology.face_corner_verts], sizes.size) / sizes
+    return scatter_sum(face, gather(Pt, topology.face_corner_verts), sizes.size) / sizes
 
 
 def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN):
@@ -140,11 +140,11 @@ def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpe
     check_method(method, w)
     Pt = np.ascontiguousarray(P.T)
     V = np.empty((3, topology.n_vertices))
-    V[:, topology.boundary_vertices] = Pt[:, topology.corner_vertex]
+    V[:, topology.boundary_vertices] = gather(Pt, topology.corner_vertex)
     groups = face_groups(topology, topology.interior_vertices)
     if method == CENTER_OF_MASS:
         for faces, corners in groups:
-            V[:, faces] = Pt[:, corners].mean(axis=1)
+            V[:, faces] = gather(Pt, corners).mean(axis=1)
         return V.T
     normals, radii = simplex_normals_and_radii(Pt, topology)
     alphas = [normalized_weights(radii[corners] ** 2) for _, corners in groups]     # eq. 23
@@ -152,11 +152,11 @@ def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpe
     if sharpen:
         face_normal = np.zeros((3, topology.n_vertices))
         for (faces, corners), alpha in zip(groups, alphas):
-            face_normal[:, faces] = normalize((alpha * normals[:, corners]).sum(axis=1))
+            face_normal[:, faces] = normalize((alpha * gather(normals, corners)).sum(axis=1))
         shift = tangential_sharpening(face_centroids(Pt, topology), face_normal, topology.edges, sharpen)
     for (faces, corners), alpha in zip(groups, alphas):
-        V[:, faces] = tangent_plane_points(Pt[:, corners], normals[:, corners], alpha, w,
-                                           center_shift=shift[:, faces]).T
+        V[:, faces] = tangent_plane_points(gather(Pt, corners), gather(normals, corners), alpha, w,
+                                           center_shift=gather(shift, faces)).T
     return V.T
 
 

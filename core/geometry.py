@@ -7,6 +7,11 @@ is a contiguous elementwise one (2-4x faster in numpy than (..., 3) rows).
 import numpy as np
 
 
+def gather(vectors, index):
+    """``vectors[:, index]`` for (3, n) arrays: np.take is ~3x faster than fancy indexing."""
+    return np.take(vectors, index, axis=1)
+
+
 def cross(a, b):
     """Cross product of (3, ...) arrays."""
     ax, ay, az = a
@@ -39,7 +44,7 @@ def scatter_sum(index, values, size):
 
 def triangle_cross(Vt, F):
     """(3, m) cross products (v1 - v0) x (v2 - v0) of triangles F (m, 3) over Vt (3, n)."""
-    p = Vt[:, F.T]                                        # (3, 3 corners, m)
+    p = gather(Vt, F.T)                                   # (3, 3 corners, m)
     return cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
 
 
@@ -49,7 +54,7 @@ def vertex_normals(Vt, F, n_vertices):
     Vt: (3, n) vertex positions; F: (m, 3) triangles.
     Returns (normals (3, n) unit or zero, incident_area (n,)): zero-area triangles add nothing.
     """
-    p = Vt[:, F.T]                                        # (3, 3 corners, m)
+    p = gather(Vt, F.T)                                   # (3, 3 corners, m)
     edge = np.roll(p, -1, axis=1) - p                     # edge leaving each corner
     face_cross = cross(edge[:, 0], -edge[:, 2])
     double_area = norm(face_cross)

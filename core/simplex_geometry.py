@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .geometry import cross, dot, norm, normalize
+from .geometry import cross, dot, gather, norm, normalize
 
 
 @dataclass(frozen=True)
@@ -60,8 +60,8 @@ def simplex_geometry(points, neighbours):
     S = points.shape[0]
     has = neighbours[:, 0] >= 0
     Pt = np.ascontiguousarray(points.T)
-    a, b, c = (Pt[:, neighbours[has, k]] for k in range(3))
-    p = Pt[:, has]
+    a, b, c = (gather(Pt, neighbours[has, k]) for k in range(3))
+    p = gather(Pt, np.flatnonzero(has))
     N = normalize(cross(b - a, c - a))
     C = circumcenter(a, b, c)
     r = norm(C - a)

@@ -78,9 +78,10 @@ def corner_cycles(face_offsets):
     k = int(face_offsets[-1])
     corner = np.arange(k, dtype=np.int64)
     if sizes.size and (sizes == 3).all():
-        face_of_corner = corner // 3
-        last = corner % 3 == 2
-        return face_of_corner, np.where(last, corner - 2, corner + 1), np.where(corner % 3 == 0, corner + 2, corner - 1)
+        m = sizes.size
+        return (np.repeat(np.arange(m, dtype=np.int64), 3),
+                corner + np.tile(np.array([1, 1, -2], dtype=np.int64), m),
+                corner + np.tile(np.array([2, -1, -1], dtype=np.int64), m))
     face_of_corner = np.repeat(np.arange(sizes.size, dtype=np.int64), sizes)
     first = face_offsets[:-1][face_of_corner]
     last = face_offsets[1:][face_of_corner] - 1
