@@ -8,7 +8,7 @@ VERSION := $(shell sed -n 's/^version = "\(.*\)"/\1/p' blender_manifest.toml)
 ZIP := dist/simplex_dual-$(VERSION).zip
 SOURCES := $(shell find __init__.py __main__.py blender_manifest.toml core operators ui -name '*.py' -o -name '*.toml')
 
-.PHONY: venv build demo test clean
+.PHONY: venv build demo test clean results
 
 venv: $(VENV)/.installed
 
@@ -38,3 +38,7 @@ test: $(VENV)/.installed
 
 clean:
 	rm -rf dist out build .pytest_cache
+
+# Table 1, Figure 6 and the timings, regenerated into docs/ (needs ../shared/data/meshes).
+results: $(ZIP)
+	$(PY) tools/paper_results.py

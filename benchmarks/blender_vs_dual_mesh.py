@@ -1,0 +1,88 @@
+"""The operators end to end against Blender's Geometry Nodes Dual Mesh node (C++, center of mass).
+
+One process, the installed extension zip (dist/), a 327,680-triangle icosphere
+(Blender's primitive, subdivisions 8). Medians of 5 runs; the ratio is ours / node.
+
+    make build && .venv/bin/python benchmarks/blender_vs_dual_mesh.py
+"""
+
+import glob
+import os
+import sys
+import tempfile
+import time
+
+os.environ.setdefault("BLENDER_USER_RESOURCES", tempfile.mkdtemp(prefix="simplex_dual_bench_"))
+
+import bpy  # noqa: E402
+import numpy as np  # noqa: E402
+
+REPEATS = 5
+
+
+def dual_mesh_node_group():
+    tree = bpy.data.node_groups.new("Dual Mesh", "GeometryNodeTree")
+    tree.interface.new_socket("Geometry", in_out="INPUT", socket_type="NodeSocketGeometry")
+    tree.interface.new_socket("Geometry", in_out="OUTPUT", socket_type="NodeSocketGeometry")
+    group_in, group_out = tree.nodes.new("NodeGroupInput"), tree.nodes.new("NodeGroupOutput")
+    dual = tree.nodes.new("GeometryNodeDualMesh")
+    tree.links.new(group_in.outputs[0], dual.inputs[0])
+    tree.links.new(dual.outputs[0], group_out.inputs[0])
+    return tree
+
+
+def node_seconds(obj, tree):
+    """Median time for the depsgraph to evaluate the Dual Mesh modifier on ``obj``."""
+    modifier = obj.modifiers.new("Dual", "NODES")
+    modifier.node_group = tree
+    times = []
+    for _ in range(REPEATS):
+        obj.data.update()
+        start = time.perf_counter()
+        evaluated = obj.evaluated_get(bpy.context.evaluated_depsgraph_get())
+        len(evaluated.data.polygons)
+        times.append(time.perf_counter() - start)
+    obj.modifiers.remove(modifier)
+    return float(np.median(times))
+
+
+def operator_seconds(obj, operator):
+    """Median time of ``operator`` on ``obj`` alone; returns (seconds, last result object)."""
+    times, result = [], None
+    for run in range(REPEATS):
+        if result is not None:
+            bpy.data.objects.remove(result)
+        for other in bpy.context.selected_objects:
+            other.select_set(False)
+        obj.select_set(True)
+        bpy.context.view_layer.objects.active = obj
+        start = time.perf_counter()
+        operator(use_evaluated=False)
+        times.append(time.perf_counter() - start)
+        result = bpy.context.active_object
+    return float(np.median(times)), result
+
+
+def main():
+    (zip_path,) = glob.glob(os.path.join(os.path.dirname(__file__), "..", "dist", "simplex_dual-*.zip"))
+    bpy.ops.extensions.package_install_files(filepath=zip_path, repo="user_default", enable_on_install=True)
+    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=8)
+    sphere = bpy.context.active_object
+    tree = dual_mesh_node_group()
+    print(f"icosphere: {len(sphere.data.polygons):,} triangles")
+    node_tm = node_seconds(sphere, tree)
+    ours_tm, simplex = operator_seconds(sphere, bpy.ops.object.to_simplex_mesh)
+    print(f"triangulation -> simplex: Dual Mesh node {node_tm:.3f} s, object.to_simplex_mesh (tangent planes) "
+          f"{ours_tm:.3f} s, ratio {ours_tm / node_tm:.2f}")
+    node_sm = node_seconds(simplex, tree)
+    ours_sm, _ = operator_seconds(simplex, bpy.ops.object.to_triangulation)
+    print(f"simplex -> triangulation: Dual Mesh node {node_sm:.3f} s, object.to_triangulation (tangent planes) "
+          f"{ours_sm:.3f} s, ratio {ours_sm / node_sm:.2f}")
+    return {"to_simplex_ratio": ours_tm / node_tm, "to_triangulation_ratio": ours_sm / node_sm,
+            "node_to_simplex_s": node_tm, "ours_to_simplex_s": ours_tm,
+            "node_to_triangulation_s": node_sm, "ours_to_triangulation_s": ours_sm}
+
+
+if __name__ == "__main__":
+    sys.exit(0 if main() else 1)

@@ -1,0 +1,76 @@
+"""Core speed and memory: the dual of icospheres of 20k, 80k, 327k and 1.3M triangles.
+
+Pure numpy, no Blender. Times are medians over repeats in this one process; the first
+(cold) run of each size is discarded. Peak memory is numpy's allocations (tracemalloc).
+
+    .venv/bin/python benchmarks/core_speed.py [--quick]
+"""
+
+import json
+import os
+import sys
+import time
+import tracemalloc
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
+
+from meshes import icosphere  # noqa: E402
+
+from simplex_dual.core import to_simplex, to_triangles  # noqa: E402
+
+
+def median_time(call, repeats):
+    call()  # warm-up: first touches of fresh memory are page faults, not algorithm
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        call()
+        times.append(time.perf_counter() - start)
+    return float(np.median(times))
+
+
+def peak_mib(call):
+    tracemalloc.start()
+    call()
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    return peak / 2**20
+
+
+def main(quick=False):
+    levels = (5, 6, 7) if quick else (5, 6, 7, 8)
+    rows = []
+    for level in levels:
+        V, F = icosphere(level)
+        repeats = 3 if level == 8 else 7
+        sm = to_simplex(V, F)
+        simplex_s = median_time(lambda: to_simplex(V, F), repeats)
+        triangles_s = median_time(
+            lambda: to_triangles(sm.points, sm.corner_verts, sm.face_offsets, sm.lead_face), repeats)
+        rows.append({"triangles": int(len(F)), "to_simplex_s": simplex_s, "to_triangles_s": triangles_s,
+                     "to_simplex_ns_per_triangle": 1e9 * simplex_s / len(F),
+                     "to_triangles_ns_per_triangle": 1e9 * triangles_s / len(F),
+                     "to_simplex_peak_mib": peak_mib(lambda: to_simplex(V, F)),
+                     "to_triangles_peak_mib": peak_mib(
+                         lambda: to_triangles(sm.points, sm.corner_verts, sm.face_offsets, sm.lead_face))})
+        print(f"{len(F):>9,} triangles  to_simplex {simplex_s:7.3f} s ({rows[-1]['to_simplex_ns_per_triangle']:5.0f} ns/tri,"
+              f" peak {rows[-1]['to_simplex_peak_mib']:6.0f} MiB)   to_triangles {triangles_s:7.3f} s "
+              f"({rows[-1]['to_triangles_ns_per_triangle']:5.0f} ns/tri, peak {rows[-1]['to_triangles_peak_mib']:6.0f} MiB)",
+              flush=True)
+    base = rows[0]
+    for row in rows[1:]:
+        print(f"growth {base['triangles']:,} -> {row['triangles']:,} triangles (x{row['triangles'] / base['triangles']:.0f}): "
+              f"time x{row['to_simplex_s'] / base['to_simplex_s']:.1f} to_simplex, "
+              f"x{row['to_triangles_s'] / base['to_triangles_s']:.1f} to_triangles")
+    target = next((r for r in rows if r["triangles"] == 327_680), None)
+    if target:
+        print(f"327,680 triangles: to_simplex {target['to_simplex_s']:.3f} s = {target['to_simplex_s'] / 0.25:.2f} x the 0.25 s target")
+    return rows
+
+
+if __name__ == "__main__":
+    results = main(quick="--quick" in sys.argv)
+    if "--json" in sys.argv:
+        print(json.dumps(results, indent=2))

@@ -1,0 +1,156 @@
+"""Regenerate docs/results.md: the paper's Table 1 and Figure 6, our numbers beside theirs, timings.
+
+Everything goes through the batch command (the same calls a user types), on the meshes
+in ../shared/data/meshes. Rerun with ``make results``.
+"""
+
+import contextlib
+import io
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+from simplex_dual.operators.cli import main as cli
+from simplex_dual.operators.plots import line_plot_svg
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+MESHES = os.path.join(os.path.dirname(ROOT), "shared", "data", "meshes")
+DOCS = os.path.join(ROOT, "docs")
+METHODS = ("center-of-mass", "tangent-planes")
+# Table 1 of Galdames & Jaillet (2010): center of mass, distance to planes, gain %.
+PAPER = {
+    "bun_zipper.ply": ("Bunny", {"max": (0.003321, 0.002761, 16.85), "mean": (0.000220, 0.000096, 56.36),
+                                 "rms": (0.000324, 0.000160, 50.62)}),
+    "horse.ply": ("Horse", {"max": (0.004596, 0.003873, 15.74), "mean": (0.000126, 0.000047, 62.50),
+                            "rms": (0.000205, 0.000107, 48.08)}),
+    "block.ply": ("Block", {"max": (0.019153, 0.014321, 25.23), "mean": (0.002397, 0.001820, 24.07),
+                            "rms": (0.003855, 0.002840, 26.34)}),
+}
+
+
+def run(*args):
+    """The batch command in this process, its stdout swallowed; stops on failure."""
+    with contextlib.redirect_stdout(io.StringIO()):
+        status = cli([str(a) for a in args])
+    if status:
+        raise SystemExit(f"simplex_dual {' '.join(map(str, args))} failed with status {status}")
+
+
+def one_cycle(path, method, work):
+    """TM -> SM -> TM with ``method``; surface distance from the original to the result."""
+    stem = os.path.splitext(os.path.basename(path))[0]
+    simplex, back, result = (os.path.join(work, f"{stem}-{method}{suffix}")
+                             for suffix in ("-sm.ply", "-tm.ply", ".json"))
+    run("to-simplex", path, "-o", simplex, "--method", method)
+    run("to-triangles", simplex, "-o", back, "--method", method)
+    run("compare", path, back, "--json", result)
+    return json.load(open(result))
+
+
+def gain(com, ours):
+    return 100.0 * (1.0 - ours / com) if com > 0 else 0.0
+
+
+def table_1(work):
+    lines = ["## Table 1: one cycle TM → SM → TM, distance from the original surface to the result",
+             "",
+             "Ratios of the original's bounding-box diagonal; gain = 1 − tangent planes / center of mass.",
+             "",
+             "| mesh | | center of mass | tangent planes (ours) | gain (ours) | gain (paper) | paper: CoM / planes |",
+             "|---|---|---|---|---|---|---|"]
+    verdicts = []
+    for name, (label, paper) in PAPER.items():
+        com, ours = (one_cycle(os.path.join(MESHES, name), m, work) for m in METHODS)
+        for key in ("min", "max", "mean", "rms"):
+            g = gain(com[key], ours[key])
+            if key == "min":
+                lines.append(f"| {label} | min | {com[key]:.6f} | {ours[key]:.6f} | | | |")
+                continue
+            p = paper[key]
+            lines.append(f"| | {key} | {com[key]:.6f} | {ours[key]:.6f} | {g:.1f} % | {p[2]:.1f} % | "
+                         f"{p[0]:.6f} / {p[1]:.6f} |")
+            verdicts.append((label, key, g, p[2]))
+    beaten = [v for v in verdicts if v[2] >= v[3]]
+    lines += ["", f"Our gain is at least the paper's in {len(beaten)} of {len(verdicts)} rows."]
+    short = [f"{label} {key} ({g:.1f} % against {p:.1f} %)" for label, key, g, p in verdicts if g < p]
+    if short:
+        lines.append("Short of the paper: " + ", ".join(short) + ".")
+    return lines
+
+
+def every_mesh(work):
+    lines = ["## Maximum error on every mesh in shared/data/meshes",
+             "",
+             "| mesh | samples | max, center of mass | max, tangent planes | gain | mean gain | RMS gain |",
+             "|---|---|---|---|---|---|---|"]
+    worse = []
+    for name in sorted(f for f in os.listdir(MESHES) if f.endswith((".ply", ".obj"))):
+        com, ours = (one_cycle(os.path.join(MESHES, name), m, work) for m in METHODS)
+        g = gain(com["max"], ours["max"])
+        lines.append(f"| {name} | {com['samples']:,} samples | {com['max']:.6f} | {ours['max']:.6f} | {g:.1f} % | "
+                     f"{gain(com['mean'], ours['mean']):.1f} % | {gain(com['rms'], ours['rms']):.1f} % |")
+        if ours["max"] > com["max"]:
+            worse.append(name)
+        print(f"  {name}: max gain {g:.1f} %", file=sys.stderr, flush=True)
+    lines += ["", "Tangent planes are worse than center of mass on max for: " + (", ".join(worse) or "no mesh") + "."]
+    return lines
+
+
+def figure_6(work):
+    brain = os.path.join(MESHES, "brain.ply")
+    curves = {}
+    for method in METHODS:
+        out = os.path.join(work, f"brain-cycles-{method}.json")
+        run("cycle", brain, "--cycles", 150, "--method", method, "--quiet", "--json", out)
+        curves[method] = json.load(open(out))["cycles"]
+    with open(os.path.join(DOCS, "figure6.svg"), "w") as svg:
+        svg.write(line_plot_svg(
+            {f"{m} (triangulations)": ([c["cycle"] for c in rows], [100 * c["triangulation_error"] for c in rows])
+             for m, rows in curves.items()} |
+            {f"{m} (simplex meshes)": ([c["cycle"] for c in rows], [100 * c["simplex_error"] for c in rows])
+             for m, rows in curves.items()},
+            "brain.ply: mean point-to-point error over cycles", "cycle", "% of bounding-box diagonal"))
+    com, ours = curves["center-of-mass"][-1], curves["tangent-planes"][-1]
+    ratio_t = com["triangulation_error"] / ours["triangulation_error"]
+    ratio_s = com["simplex_error"] / ours["simplex_error"]
+    lines = ["## Figure 6: 150 cycles on brain.ply (the paper's ventricles are not public)",
+             "",
+             "Mean point-to-point distance of TM(k+1) to TM1 and of SM(k) to SM1, % of their bounding-box diagonals.",
+             "",
+             "| after cycle | center of mass, TM | tangent planes, TM | center of mass, SM | tangent planes, SM |",
+             "|---|---|---|---|---|"]
+    for k in (1, 5, 15, 50, 100, 150):
+        c, o = curves["center-of-mass"][k - 1], curves["tangent-planes"][k - 1]
+        lines.append(f"| {k} | {100 * c['triangulation_error']:.4f} | {100 * o['triangulation_error']:.4f} | "
+                     f"{100 * c['simplex_error']:.4f} | {100 * o['simplex_error']:.4f} |")
+    lines += ["", f"After 150 cycles center of mass is {ratio_t:.1f}x worse on the triangulations and "
+                  f"{ratio_s:.1f}x worse on the simplex meshes (target: at least 3x).", "",
+              "![error over cycles](figure6.svg)"]
+    return lines
+
+
+def benchmark(script, *args):
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "benchmarks", script), *args],
+                         capture_output=True, text=True, check=True).stdout
+    return [line for line in out.splitlines() if not line.startswith(("Info", "STATUS", "/"))]
+
+
+def main():
+    if not os.path.isdir(MESHES):
+        raise SystemExit(f"{MESHES} is not here: the paper's meshes are needed")
+    os.makedirs(DOCS, exist_ok=True)
+    with tempfile.TemporaryDirectory() as work:
+        sections = [table_1(work), every_mesh(work), figure_6(work)]
+    sections.append(["## Timings (this machine: 2 cores)", "", "```"] + benchmark("core_speed.py") +
+                    benchmark("blender_vs_dual_mesh.py") + benchmark("batch_throughput.py") + ["```"])
+    header = ["# Results", "", "Generated by `make results` (tools/paper_results.py); do not edit by hand.",
+              "Defaults throughout: w = 1/6, tangential sharpening 2/3, kappa in [1/2, 4].", ""]
+    with open(os.path.join(DOCS, "results.md"), "w") as out:
+        out.write("\n".join(header + [line for section in sections for line in section + [""]]))
+    print(os.path.join(DOCS, "results.md"))
+
+
+if __name__ == "__main__":
+    main()
