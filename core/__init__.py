@@ -6,14 +6,16 @@ Public API:
     simplex_geometry, rebuild_points   eqs. (2)-(5)
     sample_surface, distance_summary, bounding_box_diagonal   Metro-style evaluation
     mesh_statistics                    what a mesh is (kind, genus, boundary loops, …)
+    colormap                           values -> linear RGBA (viridis-like or diverging)
     MeshError                          the one error type, with offending indices
 """
 
 from .dual import (CENTER_OF_MASS, METHODS, TANGENT_PLANES, SimplexMesh, Triangulation,
                    simplex_points, to_simplex, to_triangles, triangulation_points)
+from .colormap import colormap, finite_range, symmetric_range
 from .dual_topology import DualTopology
 from .errors import MeshError
 from .mesh_stats import mesh_statistics
-from .simplex_geometry import rebuild_points, simplex_geometry
+from .simplex_geometry import metric_deviation, rebuild_points, simplex_geometry
 from .surface_distance import bounding_box_diagonal, distance_summary, sample_surface
 from .tangent_planes import DEFAULT_SHARPEN, DEFAULT_W

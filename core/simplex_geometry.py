@@ -113,3 +113,8 @@ def rebuild_points(points, neighbours, geometry):
     out = np.full_like(points, np.nan)
     out[has] = h + L[:, None] * geometry.normal[has]
     return out
+
+
+def metric_deviation(geometry):
+    """(S,) distance of (eps_1, eps_2, eps_3) from the regular (1/3, 1/3, 1/3): 0 = centered vertex."""
+    return np.linalg.norm(geometry.metric - 1.0 / 3.0, axis=1)

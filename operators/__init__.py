@@ -2,9 +2,9 @@
 
 import bpy
 
-from . import convert, inspect, problems
+from . import colour, convert, inspect, problems
 
-CLASSES = convert.CLASSES + problems.CLASSES + inspect.CLASSES
+CLASSES = convert.CLASSES + problems.CLASSES + inspect.CLASSES + colour.CLASSES
 
 
 def register():

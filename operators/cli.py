@@ -13,6 +13,7 @@ import json
 import os
 import sys
 import tempfile
+import time
 
 import bpy
 import numpy as np
@@ -74,6 +75,17 @@ def build_parser():
     p.add_argument("b", metavar="B")
     p.add_argument("--samples", type=int, default=None, help="face samples on A (default max(10 F, 100000))")
     p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-' for stdout)")
+
+    p = commands.add_parser("report", help="one-cycle distances, heat-map renders, error curves: index.html",
+                            description="For every input: the Table 1 row (one cycle per method), renders of "
+                            "the original coloured by its distance to each result on one shared scale (Figure 8), "
+                            "the error over N cycles (Figure 6), in DIR/index.html and DIR/report.json.")
+    p.add_argument("inputs", nargs="+", metavar="IN")
+    p.add_argument("-o", "--output", required=True, metavar="DIR", help="report folder (created if missing)")
+    p.add_argument("--methods", default="tangent-planes,center-of-mass",
+                   help="comma-separated methods (default: tangent-planes,center-of-mass)")
+    p.add_argument("--cycles", type=int, default=150, metavar="N", help="cycles for the error curves (0: none)")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
     p = commands.add_parser("inspect", help="what a mesh is: kind, counts, genus, boundary, simplex angles",
                             description="Describe a mesh: kind (triangulation, simplex, other), counts, "
@@ -279,5 +291,37 @@ def inspect_command(args):
     return 0
 
 
-COMMANDS = {"to-simplex": convert_command, "to-triangles": convert_command,
+def report_command(args):
+    from .report import build_report
+
+    methods = [m.strip() for m in args.methods.split(",") if m.strip()]
+    unknown = [m for m in methods if m not in METHODS]
+    if unknown or not methods:
+        raise UsageError(f"--methods: unknown {', '.join(unknown) or '(none)'}; choose from {', '.join(sorted(METHODS))}")
+    if args.cycles < 0:
+        raise UsageError("--cycles must be 0 or more")
+    parent = os.path.dirname(os.path.abspath(args.output))
+    if not os.path.isdir(parent):
+        raise InputError(f"{args.output}: the folder it would go in does not exist")
+    for path in args.inputs:  # every input is checked before any work
+        extension_of(path)
+        if not os.path.isfile(path):
+            raise InputError(f"{path}: no such file")
+    os.makedirs(args.output, exist_ok=True)
+    start = time.perf_counter()
+
+    def say(message):
+        if not args.quiet:
+            print(f"[{time.perf_counter() - start:6.1f} s] {message}", file=sys.stderr, flush=True)
+
+    try:
+        build_report(args.inputs, args.output, methods, args.cycles, say)
+    except (FileError, MeshError) as error:
+        raise InputError(f"{error}") from None
+    print(os.path.abspath(os.path.join(args.output, "index.html")))
+    return 0
+
+
+COMMANDS = {"report": report_command,
+            "to-simplex": convert_command, "to-triangles": convert_command,
             "cycle": cycle_command, "compare": compare_command, "inspect": inspect_command}

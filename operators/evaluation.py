@@ -25,6 +25,11 @@ def polygon_tree(points, corner_verts, face_offsets):
     return BVHTree.FromPolygons(points.tolist(), [p.tolist() for p in polygons])
 
 
+def vertex_distances(points, surface):
+    """(n,) distance of each of (n, 3) points to ``surface`` (points, corner_verts, face_offsets)."""
+    return nearest_distances(polygon_tree(*surface), points)
+
+
 def surface_distance(A, B, n_samples=None, seed=0):
     """Distance from surface A to surface B, each (points, corner_verts, face_offsets).
 

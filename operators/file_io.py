@@ -145,8 +145,11 @@ def check_writable(path, triangles_only):
     return ext
 
 
-def write_mesh(mesh, path, object_properties=None):
-    """Write ``mesh`` to ``path`` through a temporary file in the same folder, then rename."""
+def write_mesh(mesh, path, object_properties=None, colors="NONE"):
+    """Write ``mesh`` to ``path`` through a temporary file in the same folder, then rename.
+
+    ``colors``: 'NONE' or 'SRGB', whether a PLY carries the active colour attribute.
+    """
     ext = check_writable(path, triangles_only=is_triangle_mesh(mesh))
     folder = os.path.dirname(os.path.abspath(path))
     fd, temporary = tempfile.mkstemp(prefix=".simplex_dual-", suffix=ext, dir=folder)
@@ -161,7 +164,7 @@ def write_mesh(mesh, path, object_properties=None):
             other.select_set(other == obj)
         with blender_output_silenced() as printed:
             try:
-                export(obj, temporary, ext)
+                export(obj, temporary, ext, colors)
             except RuntimeError as error:
                 raise FileError(f"Blender could not write it ({str(error).strip().splitlines()[-1]})") from None
         if os.path.getsize(temporary) == 0:
@@ -179,10 +182,10 @@ def is_triangle_mesh(mesh):
     return bool((sizes == 3).all())
 
 
-def export(obj, path, ext):
+def export(obj, path, ext, colors="NONE"):
     if ext == ".ply":
-        bpy.ops.wm.ply_export(filepath=path, export_selected_objects=True, export_attributes=True,
-                              export_normals=False, export_uv=False, export_colors="NONE",
+        bpy.ops.wm.ply_export(filepath=path, export_selected_objects=True, export_attributes=colors == "NONE",
+                              export_normals=False, export_uv=False, export_colors=colors,
                               export_triangulated_mesh=False, apply_modifiers=False, ascii_format=False, **AXES)
     elif ext == ".obj":
         bpy.ops.wm.obj_export(filepath=path, export_selected_objects=True, export_materials=False,

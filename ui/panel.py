@@ -1,9 +1,10 @@
 """View3D ▸ Sidebar ▸ Simplex: what the active mesh is, conversions, round-trip check."""
 
 import bpy
-from bpy.props import BoolProperty, EnumProperty, FloatProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, PointerProperty, StringProperty
 
 from ..core import DEFAULT_W
+from ..operators.colour import FIELDS
 from ..operators.convert import METHOD_ITEMS
 from ..operators.inspect import CHECK_PROPERTIES, statistics_of
 from ..operators.problems import problem_of
@@ -18,6 +19,12 @@ class SimplexDualSettings(bpy.types.PropertyGroup):
     w: FloatProperty(name="Smoothness w", default=DEFAULT_W, min=0.0, soft_max=1.0, precision=4)
     keep_original: BoolProperty(name="Keep Original", default=True)
     use_evaluated: BoolProperty(name="Apply Modifiers", default=True)
+    reference: PointerProperty(name="Reference", type=bpy.types.Object, poll=lambda self, obj: obj.type == "MESH",
+                               description="Mesh to measure distances to; empty: the round trip's result")
+    legend_object: StringProperty()
+    legend_field: StringProperty()
+    legend_min: FloatProperty(precision=6)
+    legend_max: FloatProperty(precision=6)
     __annotations__.update(CHECK_PROPERTIES)
 
 
@@ -55,6 +62,7 @@ class VIEW3D_PT_simplex_dual(bpy.types.Panel):
             op.keep_original, op.use_evaluated = settings.keep_original, settings.use_evaluated
         if problem_of(obj):
             box.operator("mesh.simplex_dual_select_problems", icon="RESTRICT_SELECT_OFF")
+        draw_colouring(layout, obj, settings)
         box = layout.box()
         box.operator("object.simplex_dual_round_trip", icon="FILE_REFRESH")
         if settings.check_object == obj.name:
@@ -62,6 +70,21 @@ class VIEW3D_PT_simplex_dual(bpy.types.Panel):
             col.label(text="Distance to original (% of bbox diagonal)")
             col.label(text=f"max {settings.check_max:.4f}   mean {settings.check_mean:.4f}   "
                            f"RMS {settings.check_rms:.4f}")
+
+
+def draw_colouring(layout, obj, settings):
+    box = layout.box()
+    box.label(text="Colour by")
+    grid = box.grid_flow(columns=2, even_columns=True, align=True)
+    for key, label, _, _ in FIELDS:
+        grid.operator("object.simplex_dual_color_by", text=label).field = key
+    box.prop(settings, "reference")
+    if settings.legend_object == obj.name:
+        box.label(text=f"{settings.legend_field}: {settings.legend_min:.4g} … {settings.legend_max:.4g}",
+                  icon="COLOR")
+    row = box.row(align=True)
+    row.operator("view3d.simplex_dual_show_colors", icon="SHADING_SOLID")
+    row.operator("object.simplex_dual_overlay", icon="OVERLAY")
 
 
 def draw_statistics(layout, obj, stats):
