@@ -118,7 +118,7 @@ class VIEW3D_OT_simplex_dual_show_colors(bpy.types.Operator):
     def execute(self, context):
         for shading in view3d_shadings(context):
             shading.type = "SOLID"
-            shading.color_type = "ATTRIBUTE"
+            shading.color_type = "VERTEX"  # shown as "Attribute" in the UI
         return {"FINISHED"}
 
 

@@ -1,0 +1,176 @@
+"""The headless report and the colouring tools, checked on generated meshes."""
+
+import json
+import os
+import re
+
+import numpy as np
+import pytest
+
+from helpers import run_cli
+from meshes import icosphere, torus_grid, write_ply
+
+bpy = pytest.importorskip("bpy")
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("report")
+    V, F = torus_grid(48, 20)
+    V[:, 2] *= 1.0 + 0.3 * np.cos(3 * np.arctan2(V[:, 1], V[:, 0]))  # curvature that varies
+    write_ply(folder / "torus.ply", V, F)
+    out = run_cli("report", folder / "torus.ply", "-o", folder / "out", "--cycles", "12")
+    assert out.returncode == 0, out.stderr
+    assert "cycle 12/12" in out.stderr and out.stdout.strip().endswith("index.html")
+    return folder, json.load(open(folder / "out" / "report.json"))
+
+
+def image_pixels(path):
+    image = bpy.data.images.load(str(path))
+    try:
+        pixels = np.empty(image.size[0] * image.size[1] * image.channels, dtype=np.float32)
+        image.pixels.foreach_get(pixels)
+        return tuple(image.size), pixels.reshape(-1, image.channels)
+    finally:
+        bpy.data.images.remove(image)
+
+
+def test_images_are_real_renders(report):
+    folder, data = report
+    for method in data["methods"]:
+        size, pixels = image_pixels(folder / "out" / data["meshes"][0]["methods"][method]["image"])
+        assert size == (800, 600)
+        assert pixels[:, :3].std(axis=0).min() > 0.02                # not uniform
+        background = np.all(pixels[:, :3] > 0.99, axis=1).mean()
+        assert 0.1 < background < 0.95                              # the mesh fills part of the frame
+
+
+def test_colours_follow_the_distances_on_one_shared_scale(report):
+    from simplex_dual.core.colormap import SEQUENTIAL, _rgb, colormap, srgb_to_linear
+    from simplex_dual.operators.evaluation import vertex_distances
+    from simplex_dual.operators.file_io import imported_mesh
+    from simplex_dual.operators.mesh_data import get_attribute, mesh_points, mesh_polygons
+
+    folder, data = report
+    entry = data["meshes"][0]
+    distances, colours = {}, {}
+    for method, info in entry["methods"].items():
+        with imported_mesh(str(folder / "out" / info["coloured_mesh"])) as mesh:
+            original = mesh_points(mesh)
+            colours[method] = next(get_attribute(mesh, a.name) for a in mesh.color_attributes)[:, :3]
+        with imported_mesh(str(folder / "out" / info["round_trip"])) as mesh:
+            distances[method] = vertex_distances(original, (mesh_points(mesh), *mesh_polygons(mesh)))
+    top, bottom = srgb_to_linear(_rgb(SEQUENTIAL)[[-1, 0]])
+    worst = max(distances, key=lambda m: distances[m].max())       # center of mass, as it shrinks
+    assert worst == "center-of-mass"
+    np.testing.assert_allclose(colours[worst][np.argmax(distances[worst])], top, atol=0.01)
+    for method in distances:  # every vertex: the colour of its distance on the shared scale (8-bit PLY)
+        expected = colormap(distances[method], 0.0, entry["colour_scale"]["max"])[:, :3]
+        np.testing.assert_allclose(colours[method], expected, atol=0.01)
+    assert np.abs(colours["tangent-planes"] - bottom).sum(axis=1).min() < 0.02
+    # One scale: the better method is darker on average.
+    assert colours["tangent-planes"].sum(axis=1).mean() < colours["center-of-mass"].sum(axis=1).mean()
+
+
+def test_html_references_files_that_exist(report):
+    folder, _ = report
+    html = open(folder / "out" / "index.html").read()
+    references = re.findall(r"(?:src|href)='([^']+)'", html)
+    assert len(references) >= 3
+    for reference in references:
+        assert os.path.isfile(folder / "out" / reference), reference
+
+
+def test_report_numbers_equal_compare(report):
+    folder, data = report
+    entry = data["meshes"][0]
+    for method, info in entry["methods"].items():
+        out = run_cli("compare", folder / "torus.ply", folder / "out" / info["round_trip"], "--json", "-")
+        compared = json.loads(out.stdout)
+        for key in ("min", "max", "mean", "rms", "samples"):
+            assert compared[key] == info["distance"][key], (method, key)
+    gain = entry["gain_percent"]
+    assert gain["mean"] > 50 and gain["rms"] > 40
+    assert [c["cycle"] for c in entry["methods"]["tangent-planes"]["cycles"]] == list(range(1, 13))
+
+
+def test_report_refuses_bad_input_cleanly(tmp_path):
+    out = run_cli("report", tmp_path / "missing.ply", "-o", tmp_path / "r")
+    assert out.returncode == 1 and out.stderr.count("\n") == 1 and "missing.ply" in out.stderr
+    assert not (tmp_path / "r").exists()
+    out = run_cli("report", tmp_path / "missing.ply", "-o", tmp_path / "r", "--methods", "magic")
+    assert out.returncode == 2
+
+
+# --- in Blender ----------------------------------------------------------------------------
+
+def add_mesh(name, V, F):
+    mesh = bpy.data.meshes.new(name)
+    mesh.from_pydata([tuple(v) for v in V], [], [tuple(map(int, f)) for f in F])
+    obj = bpy.data.objects.new(name, mesh)
+    bpy.context.scene.collection.objects.link(obj)
+    for other in bpy.context.selected_objects:
+        other.select_set(False)
+    obj.select_set(True)
+    bpy.context.view_layer.objects.active = obj
+    return obj
+
+
+def colours_of(obj, name):
+    attribute = obj.data.color_attributes[name]
+    values = np.empty(4 * len(attribute.data), dtype=np.float32)
+    attribute.data.foreach_get("color", values)
+    return values.reshape(-1, 4)
+
+
+@pytest.mark.parametrize("field", ["SIMPLEX_ANGLE", "MEAN_CURVATURE", "METRIC_DEVIATION"])
+def test_colour_a_simplex_mesh_by_its_geometry(scene, field):
+    add_mesh("Ball", *icosphere(3))
+    bpy.ops.object.to_simplex_mesh()
+    simplex = bpy.context.active_object
+    assert bpy.ops.object.simplex_dual_color_by(field=field) == {"FINISHED"}
+    settings = bpy.context.scene.simplex_dual
+    name = [a.name for a in simplex.data.color_attributes][0]
+    assert simplex.data.color_attributes.active_color.name == name
+    colours = colours_of(simplex, name)
+    assert np.isfinite(colours).all() and colours[:, :3].std(axis=0).max() > 0.01
+    assert settings.legend_object == simplex.name and settings.legend_min < settings.legend_max
+
+
+def test_colour_by_geometry_refuses_a_triangulation(scene):
+    add_mesh("Ball", *icosphere(1))
+    with pytest.raises(RuntimeError) as info:
+        bpy.ops.object.simplex_dual_color_by(field="SIMPLEX_ANGLE")
+    assert "needs a simplex mesh" in str(info.value)
+
+
+def test_colour_by_distance_to_the_round_trip_and_to_a_reference(scene):
+    ball = add_mesh("Ball", *icosphere(3))
+    settings = bpy.context.scene.simplex_dual
+    settings.method = "CENTER_OF_MASS"
+    assert bpy.ops.object.simplex_dual_color_by(field="DISTANCE") == {"FINISHED"}
+    shrunk = settings.legend_max
+    assert shrunk > 1e-3                                     # center of mass shrinks the unit sphere
+    V, F = icosphere(3)
+    reference = add_mesh("Bigger", 1.01 * V, F)
+    bpy.context.view_layer.objects.active = ball
+    settings.reference = reference
+    bpy.ops.object.simplex_dual_color_by(field="DISTANCE")
+    assert settings.legend_max == pytest.approx(0.01, rel=0.05)
+
+
+def test_show_colours_and_overlay(scene):
+    add_mesh("Ball", *icosphere(2))
+    bpy.ops.object.to_simplex_mesh()
+    result = bpy.context.active_object
+    window = bpy.context.window_manager.windows[0]
+    with bpy.context.temp_override(window=window, screen=window.screen):
+        assert bpy.ops.view3d.simplex_dual_show_colors() == {"FINISHED"}
+        shadings = [s.shading for a in window.screen.areas if a.type == "VIEW_3D" for s in a.spaces
+                    if s.type == "VIEW_3D"]
+        assert shadings and all(s.color_type == "VERTEX" for s in shadings)  # "Attribute" in the UI
+        assert bpy.ops.object.simplex_dual_overlay() == {"FINISHED"}
+        assert all(s.color_type == "OBJECT" for s in shadings)
+    source = bpy.data.objects["Ball"]
+    assert result.matrix_world == source.matrix_world and result.show_wire
+    assert tuple(result.color) != tuple(source.color)
