@@ -15,7 +15,7 @@ import numpy as np
 
 from .dual_topology import DualTopology
 from .errors import MeshError, refuse_if
-from .geometry import circumradius, cross, gather, norm, normalize, scatter_sum, vertex_normals
+from .geometry import cross, gather, norm, normalize, scatter_sum, vertex_normals
 from .tangent_planes import (DEFAULT_SHARPEN, DEFAULT_W, normalized_weights, tangent_plane_points,
                              tangential_sharpening)
 
@@ -109,9 +109,13 @@ def simplex_normals_and_radii(Pt, topology):
     a, b, c = (gather(Pt, nb[has, k]) for k in range(3))
     normals = np.zeros_like(Pt)
     radii = np.zeros(Pt.shape[1])
-    normals[:, has] = normalize(cross(b - a, c - a))
-    longest = np.maximum(np.maximum(norm(b - a), norm(c - b)), norm(a - c))
-    radii[has] = np.minimum(circumradius(a, b, c), longest)
+    face_cross = cross(b - a, c - a)
+    double_area = norm(face_cross)
+    normals[:, has] = face_cross / np.where(double_area > 0, double_area, np.inf)
+    ab, bc, ca = norm(b - a), norm(c - b), norm(a - c)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        circle = ab * bc * ca / (2.0 * double_area)                    # circumradius
+    radii[has] = np.minimum(np.where(double_area > 0, circle, np.inf), np.maximum(np.maximum(ab, bc), ca))
     return normals, radii
 
 

@@ -24,12 +24,11 @@ triangle starts at its smallest face index.
 """
 
 from dataclasses import dataclass
-from functools import cached_property
 
 import numpy as np
 
 from .errors import MeshError, refuse_if
-from .topology import check_polygons, face_offsets_of_triangles, half_edges, unique_edges, vertex_rings
+from .topology import check_polygons, edges_from_twins, face_offsets_of_triangles, half_edges, vertex_rings
 
 
 @dataclass(frozen=True)
@@ -44,6 +43,7 @@ class DualTopology:
     neighbours: (S, 3) simplex vertex neighbours, counter-clockwise; for the simplex vertex
         of triangle (v0, v1, v2) the neighbours across edges v0v1, v1v2, v2v0; for a
         midpoint (triangle, corner(a), corner(b)); -1 rows for corners and loose vertices.
+    edges: (E, 2) the triangulation's edges, each once, smaller vertex first, in no set order.
     n_simplex_vertices: S. lead_face: (T,) the face each triangle starts with.
     source_vertex: (N,) index of each triangulation vertex in the caller's input.
     dropped_vertices: loose input vertices (in no face) left out.
@@ -58,6 +58,7 @@ class DualTopology:
     boundary_vertices: np.ndarray
     corner_vertex: np.ndarray
     neighbours: np.ndarray
+    edges: np.ndarray
     n_simplex_vertices: int
     source_vertex: np.ndarray
     dropped_vertices: int
@@ -69,11 +70,6 @@ class DualTopology:
     @property
     def n_vertices(self):
         return self.face_offsets.size - 1
-
-    @cached_property
-    def edges(self):
-        """(E, 2) the triangulation's edges, ``edges[:,0] < edges[:,1]``, sorted."""
-        return unique_edges(self.triangles, self.n_vertices)
 
     @property
     def lead_face(self):
@@ -160,6 +156,7 @@ class DualTopology:
             boundary_vertices=boundary_vertices,
             corner_vertex=corner_vertex,
             neighbours=neighbours,
+            edges=edges_from_twins(cv, he),
             n_simplex_vertices=S,
             source_vertex=source_vertex,
             dropped_vertices=int(n - N),
@@ -245,7 +242,20 @@ class DualTopology:
             boundary_vertices=boundary_vertices,
             corner_vertex=corner_vertex,
             neighbours=neighbours,
+            edges=adjacent_faces(he),
             n_simplex_vertices=S,
             source_vertex=np.arange(N, dtype=np.int64),
             dropped_vertices=int(np.count_nonzero(valence == 0)),
         )
+
+
+def adjacent_faces(he):
+    """(E, 2) pairs of simplex faces sharing an edge, each pair once: the triangulation's edges.
+
+    Boundary faces share the edge between a midpoint and its triangle, so every
+    triangulation edge, on the border too, is one such pair.
+    """
+    corner = np.arange(he.twin.size)
+    once = np.flatnonzero(he.twin > corner)
+    a, b = he.face_of_corner[once], he.face_of_corner[he.twin[once]]
+    return np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1)

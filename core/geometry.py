@@ -66,11 +66,3 @@ def vertex_normals(Vt, F, n_vertices):
     normals = normalize(scatter_sum(index, weighted, n_vertices))
     incident_area = np.bincount(index, weights=np.repeat(0.5 * double_area, 3), minlength=n_vertices)
     return normals, incident_area
-
-
-def circumradius(a, b, c):
-    """Circumradius of triangles with vertices a, b, c (3, n); inf when degenerate."""
-    double_area = norm(cross(b - a, c - a))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        r = norm(b - a) * norm(c - b) * norm(a - c) / (2.0 * double_area)
-    return np.where(double_area > 0, r, np.inf)

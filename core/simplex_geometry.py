@@ -45,16 +45,6 @@ class SimplexGeometry:
             return np.abs(np.sin(self.angle)) / self.radius
 
 
-def circumcenter(a, b, c):
-    """Circumcenter (3, n) of triangles with vertices a, b, c (3, n); NaN when degenerate."""
-    ab, ac = b - a, c - a
-    n = cross(ab, ac)
-    n2 = dot(n, n)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        offset = (dot(ac, ac) * cross(n, ab) + dot(ab, ab) * cross(ac, n)) / (2.0 * n2)
-    return a + np.where(n2 > 0, offset, np.nan)
-
-
 def simplex_geometry(points, neighbours):
     """Compute :class:`SimplexGeometry` of points (S, 3) with neighbour indices (S, 3), -1 = none."""
     S = points.shape[0]
@@ -62,23 +52,29 @@ def simplex_geometry(points, neighbours):
     Pt = np.ascontiguousarray(points.T)
     a, b, c = (gather(Pt, neighbours[has, k]) for k in range(3))
     p = gather(Pt, np.flatnonzero(has))
-    N = normalize(cross(b - a, c - a))
-    C = circumcenter(a, b, c)
-    r = norm(C - a)
-    H = dot(p - a, N)
-    h = p - H * N
-    # Barycentric coordinates of h in triangle (a, b, c): eq. (3).
-    area = dot(cross(b - a, c - a), N)
+    ab, ac, ap = b - a, c - a, p - a
+    n = cross(ab, ac)
+    n2 = dot(n, n)
+    N = n / np.sqrt(np.where(n2 > 0, n2, np.inf))
+    d00, d01, d11 = dot(ab, ab), dot(ab, ac), dot(ac, ac)
     with np.errstate(divide="ignore", invalid="ignore"):
-        e1 = dot(cross(c - b, h - b), N) / area
-        e2 = dot(cross(a - c, h - c), N) / area
+        C = a + (d11 * cross(n, ab) + d00 * cross(ac, n)) / (2.0 * np.where(n2 > 0, n2, np.nan))  # circumcenter
+    r = norm(C - a)
+    H = dot(ap, N)
+    h = p - H * N
+    # Barycentric coordinates of h in (a, b, c), eq. (3), by Cramer's rule on the dot products.
+    d20, d21 = dot(ap, ab), dot(ap, ac)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        e2 = (d11 * d20 - d01 * d21) / n2
+        e3 = (d00 * d21 - d01 * d20) / n2
+    e1 = 1.0 - e2 - e3
     d = norm(C - h)
     rho = np.arctan2(2.0 * r * H, r * r - d * d - H * H)
     out = {key: np.full((S,) + shape, np.nan) for key, shape in
            (("angle", ()), ("metric", (3,)), ("radius", ()), ("normal", (3,)),
             ("center", (3,)), ("height", ()), ("distance", ()))}
     out["angle"][has] = rho
-    out["metric"][has] = np.stack([e1, e2, 1.0 - e1 - e2], axis=1)
+    out["metric"][has] = np.stack([e1, e2, e3], axis=1)
     out["radius"][has] = r
     out["normal"][has] = N.T
     out["center"][has] = C.T

@@ -63,12 +63,16 @@ def check_polygons(corner_verts, face_offsets, n_vertices):
         refuse_if((a == b) | (b == c) | (c == a), "degenerate_faces",
                   "faces that use the same vertex twice", "FACE")
         return corner_verts, face_offsets
-    face_of_corner = np.repeat(np.arange(sizes.size, dtype=np.int64), sizes)
-    key = face_of_corner * n_vertices + corner_verts
-    sorted_key = np.sort(key)
-    repeated = sorted_key[1:] == sorted_key[:-1]
-    refuse_if(np.unique(sorted_key[1:][repeated] // n_vertices), "degenerate_faces",
-              "faces that use the same vertex twice", "FACE")
+    repeated = []
+    for L in np.unique(sizes):  # compare every pair of corners, one face size at a time
+        faces = np.flatnonzero(sizes == L)
+        corners = corner_verts[face_offsets[faces][:, None] + np.arange(L)]
+        bad = np.zeros(faces.size, dtype=bool)
+        for i in range(L):
+            for j in range(i + 1, L):
+                bad |= corners[:, i] == corners[:, j]
+        repeated.append(faces[bad])
+    refuse_if(np.sort(np.concatenate(repeated)), "degenerate_faces", "faces that use the same vertex twice", "FACE")
     return corner_verts, face_offsets
 
 
@@ -198,9 +202,9 @@ def vertex_rings(corner_verts, he, n_vertices):
     return VertexRings(ring, offsets, valence, is_boundary)
 
 
-def unique_edges(triangles, n_vertices):
-    """(E, 2) int64 undirected edges of (m, 3) triangles, ``[:,0] < [:,1]``, sorted."""
-    a = triangles.ravel()
-    b = np.roll(triangles, -1, axis=1).ravel()
-    key = np.unique(np.minimum(a, b) * np.int64(n_vertices) + np.maximum(a, b))
-    return np.stack([key // n_vertices, key % n_vertices], axis=1)
+def edges_from_twins(corner_verts, he):
+    """(E, 2) undirected edges, each once (min first), from a manifold's half-edges: O(k), no sort."""
+    corner = np.arange(corner_verts.size)
+    once = np.flatnonzero((he.twin < 0) | (he.twin > corner))
+    a, b = corner_verts[once], corner_verts[he.next_corner[once]]
+    return np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1)

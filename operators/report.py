@@ -26,12 +26,12 @@ IMAGE_SIZE = (800, 600)
 
 
 def frame_camera(camera, points, aspect):
-    """Orthographic camera looking along the bounding box's thinnest axis (tilted a little),
-    centred on the points as projected on its image plane and framing them all."""
+    """Orthographic camera looking along the bounding box's thinnest axis (tilted a little), its
+    middle axis up (a landscape picture), centred on the points as projected and framing them all."""
     lo, hi = points.min(axis=0), points.max(axis=0)
     center, extent = (lo + hi) / 2, hi - lo
     order = np.argsort(extent)
-    view, up = np.eye(3)[order[0]], np.eye(3)[order[2]]
+    view, up = np.eye(3)[order[0]], np.eye(3)[order[1]]
     direction = view + 0.35 * np.cross(up, view) + 0.25 * up
     direction /= np.linalg.norm(direction)
     rotation = Vector(-direction).to_track_quat("-Z", "Y").to_matrix()

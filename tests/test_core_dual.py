@@ -87,8 +87,10 @@ def test_both_constructors_describe_the_same_dual_pair(mesh):
     sm = to_simplex(V, F)
     b = DualTopology.from_simplex(sm.corner_verts, sm.face_offsets, len(sm.points), sm.lead_face)
     for field in ("triangles", "face_corner_verts", "face_offsets", "triangle_vertex", "neighbours",
-                  "boundary_edges", "midpoint_vertex", "boundary_vertices", "corner_vertex", "edges"):
+                  "boundary_edges", "midpoint_vertex", "boundary_vertices", "corner_vertex"):
         np.testing.assert_array_equal(getattr(a, field), getattr(b, field), err_msg=field)
+    np.testing.assert_array_equal(np.unique(a.edges, axis=0), np.unique(b.edges, axis=0))
+    assert len(np.unique(a.edges, axis=0)) == len(a.edges)  # each edge once
 
 
 def test_euler_relation_eq_1_on_closed_meshes():

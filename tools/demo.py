@@ -57,10 +57,13 @@ def demo(out):
         run("cycle", suzanne, "--cycles", "20", "--method", method, "--quiet",
             "--json", os.path.join(out, f"suzanne_cycles_{method}.json"))
     run("compare", suzanne, os.path.join(back, "suzanne.ply"), "--json", os.path.join(out, "suzanne_compare.json"))
+    report = os.path.join(out, "report")
+    run("report", suzanne, "-o", report, "--cycles", "50", "--quiet")
     print(f"\nDone. Results are in {os.path.abspath(out)}:")
     print(f"  simplex meshes      {os.path.abspath(simplex)}")
     print(f"  back to triangles   {os.path.abspath(back)}")
     print(f"  numbers (JSON)      {os.path.abspath(out)}/*.json")
+    print(f"  report              {os.path.abspath(os.path.join(report, 'index.html'))}")
 
 
 if __name__ == "__main__":
