@@ -24,11 +24,12 @@ triangle starts at its smallest face index.
 """
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from .errors import MeshError, refuse_if
-from .topology import check_polygons, edges_from_twins, face_offsets_of_triangles, half_edges, vertex_rings
+from .topology import check_polygons, face_offsets_of_triangles, half_edges, vertex_rings
 
 
 @dataclass(frozen=True)
@@ -43,7 +44,6 @@ class DualTopology:
     neighbours: (S, 3) simplex vertex neighbours, counter-clockwise; for the simplex vertex
         of triangle (v0, v1, v2) the neighbours across edges v0v1, v1v2, v2v0; for a
         midpoint (triangle, corner(a), corner(b)); -1 rows for corners and loose vertices.
-    edges: (E, 2) the triangulation's edges, each once, smaller vertex first, in no set order.
     n_simplex_vertices: S. lead_face: (T,) the face each triangle starts with.
     source_vertex: (N,) index of each triangulation vertex in the caller's input.
     dropped_vertices: loose input vertices (in no face) left out.
@@ -58,7 +58,6 @@ class DualTopology:
     boundary_vertices: np.ndarray
     corner_vertex: np.ndarray
     neighbours: np.ndarray
-    edges: np.ndarray
     n_simplex_vertices: int
     source_vertex: np.ndarray
     dropped_vertices: int
@@ -70,6 +69,21 @@ class DualTopology:
     @property
     def n_vertices(self):
         return self.face_offsets.size - 1
+
+    @cached_property
+    def edges(self):
+        """(E, 2) the triangulation's edges, each once, smaller vertex first, in no set order.
+
+        Triangle i's neighbour k lies across its edge (v_k, v_k+1): an edge is kept from the
+        side with the larger simplex id, or from its only triangle on the border.
+        """
+        own = self.triangle_vertex[:, None]
+        across = self.neighbours[self.triangle_vertex]
+        border = np.zeros(self.n_simplex_vertices, dtype=bool)
+        border[self.midpoint_vertex] = True
+        keep = border[across] | (across > own)
+        a, b = self.triangles[keep], np.roll(self.triangles, -1, axis=1)[keep]
+        return np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1)
 
     @property
     def lead_face(self):
@@ -156,7 +170,6 @@ class DualTopology:
             boundary_vertices=boundary_vertices,
             corner_vertex=corner_vertex,
             neighbours=neighbours,
-            edges=edges_from_twins(cv, he),
             n_simplex_vertices=S,
             source_vertex=source_vertex,
             dropped_vertices=int(n - N),
@@ -242,20 +255,8 @@ class DualTopology:
             boundary_vertices=boundary_vertices,
             corner_vertex=corner_vertex,
             neighbours=neighbours,
-            edges=adjacent_faces(he),
             n_simplex_vertices=S,
             source_vertex=np.arange(N, dtype=np.int64),
             dropped_vertices=int(np.count_nonzero(valence == 0)),
         )
 
-
-def adjacent_faces(he):
-    """(E, 2) pairs of simplex faces sharing an edge, each pair once: the triangulation's edges.
-
-    Boundary faces share the edge between a midpoint and its triangle, so every
-    triangulation edge, on the border too, is one such pair.
-    """
-    corner = np.arange(he.twin.size)
-    once = np.flatnonzero(he.twin > corner)
-    a, b = he.face_of_corner[once], he.face_of_corner[he.twin[once]]
-    return np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1)

@@ -201,10 +201,3 @@ def vertex_rings(corner_verts, he, n_vertices):
               "vertices where separate fans of faces meet", "VERT")
     return VertexRings(ring, offsets, valence, is_boundary)
 
-
-def edges_from_twins(corner_verts, he):
-    """(E, 2) undirected edges, each once (min first), from a manifold's half-edges: O(k), no sort."""
-    corner = np.arange(corner_verts.size)
-    once = np.flatnonzero((he.twin < 0) | (he.twin > corner))
-    a, b = corner_verts[once], corner_verts[he.next_corner[once]]
-    return np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1)
