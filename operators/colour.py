@@ -6,7 +6,7 @@ from bpy.props import EnumProperty
 
 from ..core import (DualTopology, MeshError, colormap, finite_range, metric_deviation, simplex_geometry,
                     symmetric_range)
-from .convert import CORE_METHOD
+from .convert import CORE_METHOD, ActiveMeshInObjectMode
 from .evaluation import round_trip_of_arrays, vertex_distances
 from .mesh_data import mesh_points, mesh_polygons
 
@@ -67,7 +67,7 @@ def write_colours(mesh, name, values, lo, hi, kind):
     return attribute
 
 
-class OBJECT_OT_simplex_dual_color_by(bpy.types.Operator):
+class OBJECT_OT_simplex_dual_color_by(ActiveMeshInObjectMode, bpy.types.Operator):
     """Colour the active mesh by a per-vertex quantity (a colour attribute, with its range in the panel)"""
 
     bl_idname = "object.simplex_dual_color_by"
@@ -75,11 +75,6 @@ class OBJECT_OT_simplex_dual_color_by(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     field: EnumProperty(name="Quantity", items=[item[:3] for item in FIELDS], default="DISTANCE")
-
-    @classmethod
-    def poll(cls, context):
-        obj = context.active_object
-        return obj is not None and obj.type == "MESH" and context.mode == "OBJECT"
 
     def execute(self, context):
         obj = context.active_object

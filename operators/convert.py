@@ -39,14 +39,7 @@ class ConvertOptions:
         return context.mode == "OBJECT" and any(o.type == "MESH" for o in context.selected_objects)
 
     def draw(self, context):
-        layout = self.layout
-        layout.use_property_split = True
-        layout.prop(self, "method")
-        row = layout.row()
-        row.enabled = self.method == "TANGENT_PLANES"
-        row.prop(self, "w")
-        layout.prop(self, "keep_original")
-        layout.prop(self, "use_evaluated")
+        draw_convert_options(self.layout, self)
 
     def execute(self, context):
         sources = [o for o in context.selected_objects if o.type == "MESH"]
@@ -77,6 +70,26 @@ class ConvertOptions:
         notes = [f"{s.name}: {', '.join(c.notes)}" for s, c in results if c.notes]
         self.report({"INFO"}, f"Converted {len(results)} object(s)" + (f" ({'; '.join(notes)})" if notes else ""))
         return {"FINISHED"}
+
+
+def draw_convert_options(layout, owner):
+    """The four conversion options of an operator or of the panel's settings (same names)."""
+    layout.use_property_split = True
+    layout.prop(owner, "method")
+    row = layout.row()
+    row.enabled = owner.method == "TANGENT_PLANES"
+    row.prop(owner, "w")
+    layout.prop(owner, "keep_original")
+    layout.prop(owner, "use_evaluated")
+
+
+class ActiveMeshInObjectMode:
+    """Operator mixin: runs on the active mesh object, in Object Mode."""
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        return obj is not None and obj.type == "MESH" and context.mode == "OBJECT"
 
 
 def place_result(context, source, mesh, options, direction):

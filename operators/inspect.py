@@ -5,7 +5,7 @@ import numpy as np
 from bpy.props import FloatProperty, IntProperty, StringProperty
 
 from ..core import MeshError, mesh_statistics
-from .convert import CORE_METHOD
+from .convert import CORE_METHOD, ActiveMeshInObjectMode
 from .evaluation import round_trip_of_arrays, surface_distance
 from .mesh_data import mesh_points, mesh_polygons
 from .problems import remember_indices
@@ -29,17 +29,12 @@ def forget_changed(scene, depsgraph):
             _stats.pop(update.id.original.name, None)
 
 
-class OBJECT_OT_simplex_dual_select_non_manifold(bpy.types.Operator):
+class OBJECT_OT_simplex_dual_select_non_manifold(ActiveMeshInObjectMode, bpy.types.Operator):
     """Select the non-manifold or inconsistently oriented elements of the active mesh in Edit Mode"""
 
     bl_idname = "object.simplex_dual_select_non_manifold"
     bl_label = "Select Non-Manifold"
     bl_options = {"REGISTER", "UNDO"}
-
-    @classmethod
-    def poll(cls, context):
-        obj = context.active_object
-        return obj is not None and obj.type == "MESH" and context.mode == "OBJECT"
 
     def execute(self, context):
         obj = context.active_object
@@ -54,16 +49,11 @@ class OBJECT_OT_simplex_dual_select_non_manifold(bpy.types.Operator):
         return bpy.ops.mesh.simplex_dual_select_problems()
 
 
-class OBJECT_OT_simplex_dual_round_trip(bpy.types.Operator):
+class OBJECT_OT_simplex_dual_round_trip(ActiveMeshInObjectMode, bpy.types.Operator):
     """Convert the active mesh to its dual and back, and measure the distance to the original"""
 
     bl_idname = "object.simplex_dual_round_trip"
     bl_label = "Round Trip Check"
-
-    @classmethod
-    def poll(cls, context):
-        obj = context.active_object
-        return obj is not None and obj.type == "MESH" and context.mode == "OBJECT"
 
     def execute(self, context):
         obj = context.active_object

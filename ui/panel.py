@@ -5,7 +5,7 @@ from bpy.props import BoolProperty, EnumProperty, FloatProperty, PointerProperty
 
 from ..core import DEFAULT_W
 from ..operators.colour import FIELDS
-from ..operators.convert import METHOD_ITEMS
+from ..operators.convert import METHOD_ITEMS, draw_convert_options
 from ..operators.inspect import CHECK_PROPERTIES, statistics_of
 from ..operators.problems import problem_of
 
@@ -47,14 +47,7 @@ class VIEW3D_PT_simplex_dual(bpy.types.Panel):
             draw_statistics(layout, obj, statistics_of(obj))
         box = layout.box()
         box.label(text="Convert")
-        col = box.column()
-        col.use_property_split = True
-        col.prop(settings, "method")
-        row = col.row()
-        row.enabled = settings.method == "TANGENT_PLANES"
-        row.prop(settings, "w")
-        col.prop(settings, "keep_original")
-        col.prop(settings, "use_evaluated")
+        draw_convert_options(box.column(), settings)
         row = box.row(align=True)
         for idname in ("object.to_simplex_mesh", "object.to_triangulation"):
             op = row.operator(idname)

@@ -1,0 +1,87 @@
+"""The paper's claims on the real meshes of ../shared/data/meshes (skipped where absent).
+
+Known shortfalls are strict xfails with the measured numbers: they fail loudly the day
+they start passing, so the record stays true.
+"""
+
+import numpy as np
+import pytest
+
+from helpers import shared_mesh
+
+bpy = pytest.importorskip("bpy")
+
+# Table 1 of Galdames & Jaillet (2010): gains of tangent planes over center of mass, %.
+PAPER_GAINS = {"bun_zipper.ply": {"max": 16.85, "mean": 56.36, "rms": 50.62},
+               "horse.ply": {"max": 15.74, "mean": 62.50, "rms": 48.08},
+               "block.ply": {"max": 25.23, "mean": 24.07, "rms": 26.34}}
+
+
+def load(name):
+    from simplex_dual.operators.file_io import imported_mesh
+    from simplex_dual.operators.mesh_data import mesh_points, triangulated_polygons
+
+    with imported_mesh(str(shared_mesh(name))) as mesh:
+        return mesh_points(mesh), triangulated_polygons(mesh)[0]
+
+
+def one_cycle(name, method):
+    from simplex_dual.operators.evaluation import round_trip, surface_distance
+
+    V, F = load(name)
+    topology, original, back = round_trip(V, F, method)
+    faces = (topology.triangles.ravel(), np.arange(0, topology.triangles.size + 1, 3))
+    summary = surface_distance((original, *faces), (back, *faces), n_samples=300_000)
+    return summary
+
+
+@pytest.fixture(scope="module")
+def gains():
+    cache = {}
+
+    def gain(name):
+        if name not in cache:
+            com, ours = one_cycle(name, "center_of_mass"), one_cycle(name, "tangent_planes")
+            cache[name] = {k: 100 * (1 - ours[k] / com[k]) for k in ("max", "mean", "rms")}
+        return cache[name]
+    return gain
+
+
+@pytest.mark.parametrize("name, genus", [("block.ply", 3), ("fertility.ply", 4), ("9handles.ply", 9)])
+def test_higher_genus_round_trips_exactly(name, genus):
+    from simplex_dual.core import mesh_statistics, to_simplex, to_triangles
+
+    V, F = load(name)
+    stats = mesh_statistics(len(V), F.ravel(), np.arange(0, F.size + 1, 3))
+    assert stats["genus"] == genus
+    sm = to_simplex(V, F)
+    tm = to_triangles(sm.points, sm.corner_verts, sm.face_offsets, sm.lead_face)
+    np.testing.assert_array_equal(tm.triangles, F)
+    assert len(V) - len(sm.points) / 2 == 2 * (1 - genus)       # eq. (1)
+
+
+@pytest.mark.parametrize("name, key", [(n, k) for n in PAPER_GAINS for k in ("max", "mean", "rms")
+                                       if (n, k) != ("horse.ply", "rms")])
+def test_table_1_gains_at_least_the_papers(gains, name, key):
+    assert gains(name)[key] >= PAPER_GAINS[name][key]
+
+
+@pytest.mark.xfail(strict=True, reason="measured 46.2 % against the paper's 48.1 % (docs/results.md)")
+def test_table_1_horse_rms_gain(gains):
+    assert gains("horse.ply")["rms"] >= PAPER_GAINS["horse.ply"]["rms"]
+
+
+@pytest.mark.xfail(strict=True, reason="rocker-arm: max 5.9 % above center of mass, at a valence-4 vertex "
+                                       "deep in a groove that neither method resolves (docs/results.md)")
+def test_rocker_arm_max_not_worse_than_center_of_mass():
+    assert one_cycle("rocker-arm.obj", "tangent_planes")["max"] <= one_cycle("rocker-arm.obj", "center_of_mass")["max"]
+
+
+def test_figure_6_brain_150_cycles_at_least_3x_better():
+    from simplex_dual.operators.evaluation import cycle_errors
+
+    V, F = load("brain.ply")
+    com = cycle_errors(V, F, 150, "center_of_mass")[-1]
+    ours = cycle_errors(V, F, 150, "tangent_planes")[-1]
+    assert com["triangulation_error"] >= 3 * ours["triangulation_error"]
+    assert com["simplex_error"] >= 3 * ours["simplex_error"]
