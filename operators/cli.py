@@ -12,7 +12,6 @@ import argparse
 import json
 import os
 import sys
-import tempfile
 import time
 
 import bpy
@@ -21,7 +20,7 @@ import numpy as np
 from ..core import DEFAULT_W, DualTopology, MeshError, mesh_statistics, simplex_geometry
 from .conversion import CONVERTERS, TO_SIMPLEX, TO_TRIANGLES
 from .evaluation import METHODS, Progress, cycle_errors, surface_distance
-from .file_io import FORMATS, FileError, check_writable, extension_of, imported_mesh, write_mesh
+from .file_io import FORMATS, FileError, check_writable, extension_of, imported_mesh, write_mesh, write_text
 from .mesh_data import mesh_points, mesh_polygons, triangulated_polygons
 
 PROG = "simplex_dual"
@@ -209,17 +208,9 @@ def write_json(destination, data):
     if destination == "-":
         sys.stdout.write(text)
         return
-    folder = os.path.dirname(os.path.abspath(destination))
-    if not os.path.isdir(folder):
+    if not os.path.isdir(os.path.dirname(os.path.abspath(destination))):
         raise InputError(f"{destination}: the output folder does not exist")
-    fd, temporary = tempfile.mkstemp(prefix=".simplex_dual-", suffix=".json", dir=folder)
-    try:
-        with os.fdopen(fd, "w") as stream:
-            stream.write(text)
-        os.replace(temporary, destination)
-    finally:
-        if os.path.exists(temporary):
-            os.remove(temporary)
+    write_text(destination, text)
 
 
 def check_json_target(args, inputs):
@@ -237,7 +228,9 @@ def cycle_command(args):
         raise UsageError("--cycles must be at least 1")
     check_json_target(args, [args.input])
     V, F, _ = read_arrays(args.input, args.object, triangulate=True)
-    progress = Progress(sys.stderr, os.path.basename(args.input), quiet=args.quiet or args.cycles < 10)
+    quiet = args.quiet or args.cycles < 10
+    progress = None if quiet else Progress(lambda line: print(line, file=sys.stderr, flush=True),
+                                           os.path.basename(args.input))
     try:
         rows = cycle_errors(V, F, args.cycles, METHODS[args.method], args.w, progress)
     except MeshError as error:
@@ -267,7 +260,7 @@ def compare_command(args):
 
 
 def inspect_arrays(points, corner_verts, face_offsets):
-    """The ``inspect`` dict of a mesh given as arrays (shared with the sidebar panel)."""
+    """The ``inspect`` dict of a mesh given as arrays."""
     stats = mesh_statistics(points.shape[0], corner_verts, face_offsets)
     stats.pop("problem_edges")
     stats.pop("problem_vertices")
@@ -303,10 +296,12 @@ def report_command(args):
     parent = os.path.dirname(os.path.abspath(args.output))
     if not os.path.isdir(parent):
         raise InputError(f"{args.output}: the folder it would go in does not exist")
-    for path in args.inputs:  # every input is checked before any work
-        extension_of(path)
-        if not os.path.isfile(path):
-            raise InputError(f"{path}: no such file")
+    for path in args.inputs:  # every input is read and validated before anything is written
+        V, F, _ = read_arrays(path, triangulate=True)
+        try:
+            DualTopology.from_triangles(F, len(V))
+        except MeshError as error:
+            raise about(path, error) from None
     os.makedirs(args.output, exist_ok=True)
     start = time.perf_counter()
 
@@ -314,10 +309,7 @@ def report_command(args):
         if not args.quiet:
             print(f"[{time.perf_counter() - start:6.1f} s] {message}", file=sys.stderr, flush=True)
 
-    try:
-        build_report(args.inputs, args.output, methods, args.cycles, say)
-    except (FileError, MeshError) as error:
-        raise InputError(f"{error}") from None
+    build_report(args.inputs, args.output, methods, args.cycles, say)
     print(os.path.abspath(os.path.join(args.output, "index.html")))
     return 0
 

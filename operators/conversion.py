@@ -26,7 +26,6 @@ class Conversion:
 
     mesh: object
     notes: list = field(default_factory=list)
-    source_faces: int = 0
 
 
 def read_checked_points(mesh):
@@ -48,7 +47,7 @@ def simplex_from_mesh(mesh, name, method, w):
         notes.append(f"triangulated {split} non-triangle faces first")
     if sm.dropped_vertices:
         notes.append(f"dropped {sm.dropped_vertices} loose vertices")
-    return Conversion(result, notes, len(mesh.polygons))
+    return Conversion(result, notes)
 
 
 def write_simplex_attributes(mesh, sm):
@@ -85,7 +84,7 @@ def triangles_from_mesh(mesh, name, method, w):
     set_attribute(result, FACE_DUAL, "FACE", tm.source_vertex.astype(np.int32))
     set_attribute(result, POINT_DUAL, "POINT", np.arange(tm.vertices.shape[0], dtype=np.int32))
     notes = [f"dropped {tm.dropped_vertices} loose vertices"] if tm.dropped_vertices else []
-    return Conversion(result, notes, len(mesh.polygons))
+    return Conversion(result, notes)
 
 
 CONVERTERS = {TO_SIMPLEX: simplex_from_mesh, TO_TRIANGLES: triangles_from_mesh}

@@ -80,20 +80,19 @@ def cycle_errors(V, F, cycles, method=TANGENT_PLANES, w=DEFAULT_W, progress=None
 
 
 class Progress:
-    """Progress lines on a stream: 'cycle k/N, elapsed, rate', at most every half second."""
+    """Progress of a cycle run through ``say(line)``: 'label: cycle k/N, elapsed, rate', every ``interval`` s."""
 
-    def __init__(self, stream, label, quiet=False):
-        self.stream, self.label, self.quiet = stream, label, quiet
+    def __init__(self, say, label, interval=0.5):
+        self.say, self.label, self.interval = say, label, interval
         self.start = self.last = time.perf_counter()
 
     def __call__(self, k, n):
         now = time.perf_counter()
-        if self.quiet or (now - self.last < 0.5 and k != n):
+        if now - self.last < self.interval and k != n:
             return
         self.last = now
         elapsed = now - self.start
-        print(f"{self.label}: cycle {k}/{n}, {elapsed:.1f} s elapsed, {k / max(elapsed, 1e-9):.1f} cycles/s",
-              file=self.stream, flush=True)
+        self.say(f"{self.label}: cycle {k}/{n}, {elapsed:.1f} s elapsed, {k / max(elapsed, 1e-9):.1f} cycles/s")
 
 
 METHODS = {"tangent-planes": TANGENT_PLANES, "center-of-mass": CENTER_OF_MASS}

@@ -196,3 +196,16 @@ def export(obj, path, ext, colors="NONE"):
                               apply_modifiers=False, **AXES)
     else:
         bpy.data.libraries.write(path, {obj}, fake_user=True)
+
+
+def write_text(path, text):
+    """Write ``text`` to ``path`` through a temporary file in the same folder, then rename."""
+    fd, temporary = tempfile.mkstemp(prefix=".simplex_dual-", suffix=os.path.splitext(path)[1],
+                                     dir=os.path.dirname(os.path.abspath(path)))
+    try:
+        with os.fdopen(fd, "w") as stream:
+            stream.write(text)
+        os.replace(temporary, path)
+    finally:
+        if os.path.exists(temporary):
+            os.remove(temporary)

@@ -17,8 +17,8 @@ from mathutils import Vector
 
 from ..core import DEFAULT_W, colormap
 from .conversion import CONVERTERS, TO_SIMPLEX, TO_TRIANGLES
-from .evaluation import METHODS, cycle_errors, surface_distance
-from .file_io import blender_output_silenced, imported_mesh, write_mesh
+from .evaluation import METHODS, Progress, cycle_errors, surface_distance
+from .file_io import blender_output_silenced, imported_mesh, write_mesh, write_text
 from .mesh_data import mesh_points, mesh_polygons, new_mesh, triangulated_polygons
 from .plots import line_plot_svg
 
@@ -139,7 +139,7 @@ def mesh_report(path, folder, methods, cycles, say):
                                     "_vertex_distances": distances}
         say(f"{stem}: {method} one cycle measured ({time.perf_counter() - started:.1f} s)")
         if cycles:
-            progress = CycleProgress(say, f"{stem}: {method}")
+            progress = Progress(say, f"{stem}: {method}", interval=2.0)
             rows = cycle_errors(points, triangles, cycles, METHODS[method], progress=progress)
             entry["methods"][method]["cycles"] = rows
     if {"center-of-mass", "tangent-planes"} <= set(methods):
@@ -176,19 +176,6 @@ def mesh_report(path, folder, methods, cycles, say):
     return entry
 
 
-class CycleProgress:
-    def __init__(self, say, label):
-        self.say, self.label, self.last = say, label, 0.0
-        self.start = time.perf_counter()
-
-    def __call__(self, k, n):
-        now = time.perf_counter()
-        if now - self.last >= 2.0 or k == n:
-            self.last = now
-            elapsed = now - self.start
-            self.say(f"{self.label}: cycle {k}/{n}, {elapsed:.1f} s elapsed, {k / max(elapsed, 1e-9):.1f} cycles/s")
-
-
 def build_report(inputs, out, methods, cycles, say):
     """Write DIR/index.html, DIR/report.json and one folder per input; returns the report dict."""
     entries = []
@@ -202,10 +189,8 @@ def build_report(inputs, out, methods, cycles, say):
             entries[-1]["cycles_plot"] = f"{stem}/{entries[-1]['cycles_plot']}"
     report = {"methods": list(methods), "cycles": cycles, "meshes": entries,
               "units": "ratios of the bounding-box diagonal of each original mesh"}
-    with open(os.path.join(out, "report.json"), "w") as stream:
-        json.dump(report, stream, indent=2)
-    with open(os.path.join(out, "index.html"), "w") as stream:
-        stream.write(report_html(report))
+    write_text(os.path.join(out, "report.json"), json.dumps(report, indent=2) + "\n")
+    write_text(os.path.join(out, "index.html"), report_html(report))
     return report
 
 
