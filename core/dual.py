@@ -15,7 +15,7 @@ import numpy as np
 
 from .dual_topology import DualTopology
 from .errors import MeshError, refuse_if
-from .geometry import cross, gather, norm, normalize, scatter_sum, vertex_normals
+from .geometry import cross, gather, norm, normalize, vertex_normals
 from .tangent_planes import (DEFAULT_SHARPEN, DEFAULT_W, normalized_weights, tangent_plane_points,
                              tangential_sharpening)
 
@@ -128,11 +128,12 @@ def face_groups(topology, faces):
             for L in np.unique(sizes)]
 
 
-def face_centroids(Pt, topology):
-    """(3, N) mean of each simplex face's vertices; Pt (3, S)."""
-    sizes = np.diff(topology.face_offsets)
-    face = np.repeat(np.arange(sizes.size), sizes)
-    return scatter_sum(face, gather(Pt, topology.face_corner_verts), sizes.size) / sizes
+def face_centroids(Pt, topology, faces):
+    """(3, N) with the mean of each listed simplex face's vertices in its column (others 0); Pt (3, S)."""
+    centroid = np.zeros((3, topology.n_vertices))
+    for group, corners in face_groups(topology, faces):
+        centroid[:, group] = gather(Pt, corners).mean(axis=1)
+    return centroid
 
 
 def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN):
@@ -151,16 +152,20 @@ def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpe
             V[:, faces] = gather(Pt, corners).mean(axis=1)
         return V.T
     normals, radii = simplex_normals_and_radii(Pt, topology)
+    points = [gather(Pt, corners) for _, corners in groups]                          # (3, L, f) each
+    corner_normals = [gather(normals, corners) for _, corners in groups]
     alphas = [normalized_weights(radii[corners] ** 2) for _, corners in groups]     # eq. 23
-    shift = np.zeros((3, topology.n_vertices))
+    shift = [None] * len(groups)
     if sharpen:
+        centroid = face_centroids(Pt, topology, topology.boundary_vertices)
         face_normal = np.zeros((3, topology.n_vertices))
-        for (faces, corners), alpha in zip(groups, alphas):
-            face_normal[:, faces] = normalize((alpha * gather(normals, corners)).sum(axis=1))
-        shift = tangential_sharpening(face_centroids(Pt, topology), face_normal, topology.edges, sharpen)
-    for (faces, corners), alpha in zip(groups, alphas):
-        V[:, faces] = tangent_plane_points(gather(Pt, corners), gather(normals, corners), alpha, w,
-                                           center_shift=gather(shift, faces)).T
+        for (faces, _), p, n, alpha in zip(groups, points, corner_normals, alphas):
+            centroid[:, faces] = p.mean(axis=1)
+            face_normal[:, faces] = normalize((alpha * n).sum(axis=1))
+        full = tangential_sharpening(centroid, face_normal, topology.edges, sharpen)
+        shift = [gather(full, faces) for faces, _ in groups]
+    for (faces, _), p, n, alpha, s in zip(groups, points, corner_normals, alphas, shift):
+        V[:, faces] = tangent_plane_points(p, n, alpha, w, center_shift=s).T
     return V.T
 
 

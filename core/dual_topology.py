@@ -118,7 +118,7 @@ class DualTopology:
         used = rings.valence > 0
         source_vertex = np.flatnonzero(used)
         compact = np.cumsum(used) - 1
-        cv = compact[corner_verts]
+        cv = corner_verts if source_vertex.size == n else compact[corner_verts]
         valence = rings.valence[used]
         is_boundary = rings.is_boundary[used]
         ring = rings.ring  # grouped by vertex; loose vertices own no slots
@@ -137,13 +137,15 @@ class DualTopology:
         corner_of_vertex[boundary_vertices] = corner_vertex
 
         # Faces: a closed ring as is; a boundary ring framed by corner and midpoints.
-        extra = 3 * is_boundary
-        face_offsets = np.concatenate([[0], np.cumsum(valence + extra)])
-        faces = np.empty(face_offsets[-1], dtype=np.int64)
-        vertex_of_slot = np.repeat(np.arange(N, dtype=np.int64), valence)
-        slot_in_ring = np.arange(ring.size, dtype=np.int64) - ring_offsets[vertex_of_slot]
-        shift = np.where(is_boundary, 2, 0)
-        faces[face_offsets[vertex_of_slot] + shift[vertex_of_slot] + slot_in_ring] = ring // 3
+        if C == 0:  # closed: every face is just its ring of triangles
+            face_offsets, faces = ring_offsets, ring // 3
+        else:
+            face_offsets = np.concatenate([[0], np.cumsum(valence + 3 * is_boundary)])
+            faces = np.empty(face_offsets[-1], dtype=np.int64)
+            vertex_of_slot = np.repeat(np.arange(N, dtype=np.int64), valence)
+            slot_in_ring = np.arange(ring.size, dtype=np.int64) - ring_offsets[vertex_of_slot]
+            shift = np.where(is_boundary, 2, 0)
+            faces[face_offsets[vertex_of_slot] + shift[vertex_of_slot] + slot_in_ring] = ring // 3
         bstart = face_offsets[boundary_vertices]
         first_corner = ring[ring_offsets[boundary_vertices]]
         last_corner = ring[ring_offsets[boundary_vertices + 1] - 1]

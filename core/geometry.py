@@ -35,13 +35,6 @@ def normalize(a):
     return a / np.where(length > 0, length, np.inf)
 
 
-def scatter_sum(index, values, size):
-    """Sum ``values`` (k,) or (3, k) into ``size`` bins given by ``index`` (k,)."""
-    if values.ndim == 1:
-        return np.bincount(index, weights=values, minlength=size)
-    return np.stack([np.bincount(index, weights=x, minlength=size) for x in values])
-
-
 def triangle_cross(Vt, F):
     """(3, m) cross products (v1 - v0) x (v2 - v0) of triangles F (m, 3) over Vt (3, n)."""
     p = gather(Vt, F.T)                                   # (3, 3 corners, m)
@@ -54,15 +47,17 @@ def vertex_normals(Vt, F, n_vertices):
     Vt: (3, n) vertex positions; F: (m, 3) triangles.
     Returns (normals (3, n) unit or zero, incident_area (n,)): zero-area triangles add nothing.
     """
-    p = gather(Vt, F.T)                                   # (3, 3 corners, m)
-    edge = np.roll(p, -1, axis=1) - p                     # edge leaving each corner
-    face_cross = cross(edge[:, 0], -edge[:, 2])
+    p0, p1, p2 = (gather(Vt, F[:, k]) for k in range(3))
+    e0, e1, e2 = p1 - p0, p2 - p1, p0 - p2                # the edge leaving each corner
+    face_cross = cross(e2, e0)                            # (p1 - p0) x (p2 - p0)
     double_area = norm(face_cross)
-    # At every corner |e_out x e_in| is twice the triangle's area: one norm serves all three.
-    angle = np.arctan2(double_area, -dot(edge, np.roll(edge, 1, axis=1)))   # (3 corners, m)
     face_normal = face_cross / np.where(double_area > 0, double_area, np.inf)
-    index = F.T.ravel()
-    weighted = (face_normal[:, None, :] * angle).reshape(3, -1)
-    normals = normalize(scatter_sum(index, weighted, n_vertices))
-    incident_area = np.bincount(index, weights=np.repeat(0.5 * double_area, 3), minlength=n_vertices)
-    return normals, incident_area
+    normals = np.zeros((3, n_vertices))
+    incident_area = np.zeros(n_vertices)
+    # At every corner |e_out x e_in| is twice the triangle's area: one norm serves all three.
+    for k, (leaving, entering) in enumerate(((e0, e2), (e1, e0), (e2, e1))):
+        angle = np.arctan2(double_area, -dot(leaving, entering))
+        for c in range(3):
+            normals[c] += np.bincount(F[:, k], weights=face_normal[c] * angle, minlength=n_vertices)
+        incident_area += np.bincount(F[:, k], weights=double_area, minlength=n_vertices)
+    return normalize(normals), 0.5 * incident_area

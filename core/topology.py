@@ -87,9 +87,10 @@ def corner_cycles(face_offsets):
                 corner + np.tile(np.array([1, 1, -2], dtype=np.int64), m),
                 corner + np.tile(np.array([2, -1, -1], dtype=np.int64), m))
     face_of_corner = np.repeat(np.arange(sizes.size, dtype=np.int64), sizes)
-    first = face_offsets[:-1][face_of_corner]
-    last = face_offsets[1:][face_of_corner] - 1
-    return face_of_corner, np.where(corner == last, first, corner + 1), np.where(corner == first, last, corner - 1)
+    next_corner, prev_corner = corner + 1, corner - 1
+    next_corner[face_offsets[1:] - 1] = face_offsets[:-1]   # the last corner wraps to the first
+    prev_corner[face_offsets[:-1]] = face_offsets[1:] - 1
+    return face_of_corner, next_corner, prev_corner
 
 
 def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True, with_edges=False):
