@@ -91,3 +91,23 @@ def test_topology_of_open_cap_has_alternating_boundary():
     topology = DualTopology.from_triangles(F)
     assert len(topology.boundary_edges) == len(topology.boundary_vertices)
     np.testing.assert_array_equal(np.sort(np.unique(topology.boundary_edges)), topology.boundary_vertices)
+
+
+def test_vertex_normals_and_incident_areas_match_a_direct_computation():
+    from simplex_dual.core.geometry import vertex_normals
+
+    V, F = torus_grid(9, 5, r=0.5)
+    V = V * [1.0, 1.7, 0.6] + 0.05 * np.random.default_rng(3).standard_normal(V.shape)  # uneven triangles
+    normals, area = vertex_normals(np.ascontiguousarray(V.T), F, len(V))
+    expected_area, expected_normal = np.zeros(len(V)), np.zeros((len(V), 3))
+    for tri in F:
+        p = V[tri]
+        cross = np.cross(p[1] - p[0], p[2] - p[0])
+        for k in range(3):
+            a, b = p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]
+            angle = np.arccos(np.clip(a @ b / np.linalg.norm(a) / np.linalg.norm(b), -1, 1))
+            expected_normal[tri[k]] += angle * cross / np.linalg.norm(cross)
+            expected_area[tri[k]] += 0.5 * np.linalg.norm(cross)
+    np.testing.assert_allclose(area, expected_area, rtol=1e-12)
+    np.testing.assert_allclose(normals.T, expected_normal / np.linalg.norm(expected_normal, axis=1)[:, None],
+                               atol=1e-12)
