@@ -66,15 +66,20 @@ def test_table_1_gains_at_least_the_papers(gains, name, key):
     assert gains(name)[key] >= PAPER_GAINS[name][key]
 
 
-@pytest.mark.xfail(strict=True, reason="measured 46.2 % against the paper's 48.1 % (docs/results.md)")
+@pytest.mark.xfail(strict=True, reason="measured 46.5 % against the paper's 48.1 % (docs/results.md)")
 def test_table_1_horse_rms_gain(gains):
     assert gains("horse.ply")["rms"] >= PAPER_GAINS["horse.ply"]["rms"]
 
 
-@pytest.mark.xfail(strict=True, reason="rocker-arm: max 5.9 % above center of mass, at a valence-4 vertex "
-                                       "deep in a groove that neither method resolves (docs/results.md)")
-def test_rocker_arm_max_not_worse_than_center_of_mass():
-    assert one_cycle("rocker-arm.obj", "tangent_planes")["max"] <= one_cycle("rocker-arm.obj", "center_of_mass")["max"]
+def all_meshes():
+    from helpers import SHARED_MESHES
+
+    return sorted(p.name for p in SHARED_MESHES.glob("*") if p.suffix in (".ply", ".obj")) or ["horse.ply"]
+
+
+@pytest.mark.parametrize("name", all_meshes())
+def test_max_never_worse_than_center_of_mass(name):
+    assert one_cycle(name, "tangent_planes")["max"] <= one_cycle(name, "center_of_mass")["max"]
 
 
 def test_figure_6_brain_150_cycles_at_least_3x_better():
