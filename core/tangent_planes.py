@@ -22,18 +22,19 @@ Choice of beta (eq. 19). In kappa form eq. 19 reads kappa = -(T . dq) / |dq|^2 w
 dq = q_bar - c, and equals 1 on a sphere. Taken literally it fails where the surface
 is flat or folded: |dq| -> 0 makes it 0/0, and at creases, noise or saddle-like
 faces T and dq disagree, giving kappa <= 0 (D is then not convex and q runs to the
-far intersection of nearly parallel planes) or kappa ~ 0 (the same, barely
-damped). Those few faces are where the literal method's maximum error exceeds
-center of mass. We keep eq. 19 where it is meaningful and clamp kappa to
-[KAPPA_MIN, KAPPA_MAX]; where |dq| vanishes we use the sphere value 1. This keeps
-the solve SPD, the output finite and |q - c| <= max |p_i - c| / KAPPA_MIN.
+far intersection of nearly parallel planes: on rocker-arm.obj one vertex lands 7
+bounding-box diagonals away) or kappa ~ 0 (the same, barely damped). Those few
+faces are where the literal method's maximum error exceeds center of mass. We keep
+eq. 19 where it is meaningful and clamp kappa to within a factor 2 of the sphere
+value, [1/2, 2]; where |dq| vanishes we use the sphere value 1. This keeps the
+solve SPD, the output finite and |q - c| <= max |p_i - c| / KAPPA_MIN = 2 radii.
 """
 
 import numpy as np
 
 DEFAULT_W = 1.0 / 6.0
 KAPPA_MIN = 0.5
-KAPPA_MAX = 4.0
+KAPPA_MAX = 2.0
 
 
 CHUNK = 16384  # faces per batch: keeps the solver's (f,) rows in cache
