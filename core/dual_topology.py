@@ -155,7 +155,7 @@ class DualTopology:
 
         S = m + B + C
         neighbours = np.full((S, 3), -1, dtype=np.int64)
-        across = np.where(he.twin >= 0, he.twin // 3, midpoint_of_corner)
+        across = he.twin // 3 if B == 0 else np.where(he.twin >= 0, he.twin // 3, midpoint_of_corner)
         neighbours[:m] = across.reshape(m, 3)
         bt = boundary_corners // 3
         neighbours[m:m + B, 0] = bt

@@ -114,8 +114,8 @@ def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True,
     sorted_key = key[order]
     edge_key = sorted_key >> 1
     same_edge = edge_key[1:] == edge_key[:-1]                  # (k-1,) position i pairs with i+1
-    crowded = np.zeros(k, dtype=bool)                         # member of a run of 3 or more
     triple = np.flatnonzero(edge_key[2:] == edge_key[:-2])
+    crowded = np.zeros(k, dtype=bool)                         # member of a run of 3 or more
     crowded[triple] = crowded[triple + 1] = crowded[triple + 2] = True
     same_direction = same_edge & (sorted_key[1:] == sorted_key[:-1])
     if require_manifold:
@@ -126,7 +126,10 @@ def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True,
                      "edges shared by more than two faces")
         refuse_edges(pairs_at(np.flatnonzero(same_direction)), "inconsistent_orientation",
                      "edges whose two faces disagree on orientation")
-    i = np.flatnonzero(same_edge & ~same_direction & ~crowded[:-1] & ~crowded[1:])
+    pairs = same_edge & ~same_direction
+    if triple.size:
+        pairs &= ~crowded[:-1] & ~crowded[1:]
+    i = np.flatnonzero(pairs)
     twin = np.full(k, -1, dtype=np.int64)
     a, b = order[i], order[i + 1]
     twin[a] = b
