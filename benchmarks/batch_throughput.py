@@ -51,7 +51,7 @@ def main():
         os.makedirs(source)
         os.makedirs(target)
         paths = inputs(source)
-        triangles = sum(len(read_arrays(p, triangulate=True)[1]) for p in paths)
+        triangles = sum(len(read_arrays(p, triangulate=True)[3]) for p in paths)
         start = time.perf_counter()
         status = cli(["to-simplex", *paths, "-o", target + "/"])
         elapsed = time.perf_counter() - start

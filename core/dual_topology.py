@@ -129,6 +129,7 @@ class DualTopology:
         B = boundary_corners.size
         boundary_vertices = np.flatnonzero(is_boundary)
         C = boundary_vertices.size
+        closed = B == 0  # a manifold has as many boundary edges as boundary vertices
         midpoint_vertex = m + np.arange(B, dtype=np.int64)
         corner_vertex = m + B + np.arange(C, dtype=np.int64)
         midpoint_of_corner = np.full(3 * m, -1, dtype=np.int64)
@@ -137,7 +138,7 @@ class DualTopology:
         corner_of_vertex[boundary_vertices] = corner_vertex
 
         # Faces: a closed ring as is; a boundary ring framed by corner and midpoints.
-        if C == 0:  # closed: every face is just its ring of triangles
+        if closed:  # every face is just its ring of triangles
             face_offsets, faces = ring_offsets, ring // 3
         else:
             face_offsets = np.concatenate([[0], np.cumsum(valence + 3 * is_boundary)])
@@ -155,7 +156,7 @@ class DualTopology:
 
         S = m + B + C
         neighbours = np.full((S, 3), -1, dtype=np.int64)
-        across = he.twin // 3 if B == 0 else np.where(he.twin >= 0, he.twin // 3, midpoint_of_corner)
+        across = he.twin // 3 if closed else np.where(he.twin >= 0, he.twin // 3, midpoint_of_corner)
         neighbours[:m] = across.reshape(m, 3)
         bt = boundary_corners // 3
         neighbours[m:m + B, 0] = bt

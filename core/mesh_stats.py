@@ -40,7 +40,8 @@ def mesh_statistics(n_vertices, corner_verts, face_offsets):
     vertices, edges, faces, kind ('triangulation' | 'simplex' | 'other'), why (reason when
     'other'), components, boundary_loops, genus (None unless a manifold), euler,
     non_manifold_edges, non_manifold_vertices, loose_vertices, and the index arrays
-    ``problem_edges`` (k, 2) / ``problem_vertices`` (k,) for selection.
+    ``problem_edges`` (k, 2) / ``problem_vertices`` (k,) for selection, and ``dual``:
+    the :class:`DualTopology` of a simplex mesh (None otherwise), built to tell the kind.
     """
     stats = {"vertices": int(n_vertices), "faces": int(len(face_offsets) - 1)}
     try:
@@ -48,7 +49,7 @@ def mesh_statistics(n_vertices, corner_verts, face_offsets):
     except MeshError as error:
         stats.update(kind="other", why=str(error), edges=0, components=0, boundary_loops=0, genus=None,
                      euler=None, non_manifold_edges=0, non_manifold_vertices=0, loose_vertices=0,
-                     problem_edges=np.zeros((0, 2), np.int64), problem_vertices=error.indices)
+                     problem_edges=np.zeros((0, 2), np.int64), problem_vertices=error.indices, dual=None)
         return stats
     he = half_edges(cv, offsets, n_vertices, require_manifold=False, with_edges=True)
     used = np.bincount(cv, minlength=n_vertices) > 0
@@ -76,7 +77,7 @@ def mesh_statistics(n_vertices, corner_verts, face_offsets):
         euler=euler, genus=int((2 * components - loops - euler) // 2) if manifold else None,
         non_manifold_edges=int(non_manifold.sum()), non_manifold_vertices=int(problem_vertices.size),
         inconsistent_edges=int(misoriented.sum()), loose_vertices=int((~used).sum()),
-        problem_edges=he.edges[non_manifold | misoriented], problem_vertices=problem_vertices,
+        problem_edges=he.edges[non_manifold | misoriented], problem_vertices=problem_vertices, dual=None,
     )
     if not manifold:
         stats.update(kind="other", why="not a manifold with consistent orientation")
@@ -84,8 +85,7 @@ def mesh_statistics(n_vertices, corner_verts, face_offsets):
         stats.update(kind="triangulation", why="")
     else:
         try:
-            DualTopology.from_simplex(cv, offsets, n_vertices)
-            stats.update(kind="simplex", why="")
+            stats.update(kind="simplex", why="", dual=DualTopology.from_simplex(cv, offsets, n_vertices))
         except MeshError as error:
             reason = "faces are not all triangles" if (sizes != 3).any() else ""
             stats.update(kind="other", why=f"{reason}; not a simplex mesh: {error}".lstrip("; "))

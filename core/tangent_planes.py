@@ -33,10 +33,9 @@ solve SPD, the output finite and |q - c| <= max |p_i - c| / KAPPA_MIN = 2 radii.
 import numpy as np
 
 DEFAULT_W = 1.0 / 6.0
+DEFAULT_SHARPEN = 2.0 / 3.0
 KAPPA_MIN = 0.5
 KAPPA_MAX = 2.0
-
-
 CHUNK = 16384  # faces per batch: keeps the solver's (f,) rows in cache
 
 
@@ -119,11 +118,8 @@ def normalized_weights(raw):
         return np.where(total > 0, raw / total, 1.0 / raw.shape[0])
 
 
-DEFAULT_SHARPEN = 2.0 / 3.0
-
-
 def tangential_sharpening(centroids, normals, edges, sharpen=DEFAULT_SHARPEN):
-    """Tangential correction (N, 3) of face centroids for the simplex -> triangulation step.
+    """Tangential correction (3, N) of face centroids for the simplex -> triangulation step.
 
     Beyond the paper. A round trip places each triangulation vertex at the centroid of
     its ring of triangle centers, which tangentially is V + (2/3) Lap(V) with Lap the

@@ -58,15 +58,11 @@ def check_polygons(corner_verts, face_offsets, n_vertices):
         bad = np.flatnonzero((corner_verts < 0) | (corner_verts >= n_vertices))
         faces = np.searchsorted(face_offsets, bad, side="right") - 1
         refuse_if(np.unique(faces), "bad_indices", "faces with vertex indices out of range", "FACE")
-    if (sizes == 3).all():
-        a, b, c = corner_verts.reshape(-1, 3).T
-        refuse_if((a == b) | (b == c) | (c == a), "degenerate_faces",
-                  "faces that use the same vertex twice", "FACE")
-        return corner_verts, face_offsets
     repeated = []
     for L in np.unique(sizes):  # compare every pair of corners, one face size at a time
         faces = np.flatnonzero(sizes == L)
-        corners = corner_verts[face_offsets[faces][:, None] + np.arange(L)]
+        corners = (corner_verts.reshape(-1, L) if faces.size == sizes.size
+                   else corner_verts[face_offsets[faces][:, None] + np.arange(L)])
         bad = np.zeros(faces.size, dtype=bool)
         for i in range(L):
             for j in range(i + 1, L):

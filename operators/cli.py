@@ -20,8 +20,8 @@ import numpy as np
 from ..core import DEFAULT_W, DualTopology, MeshError, mesh_statistics, simplex_geometry
 from .conversion import CONVERTERS, TO_SIMPLEX, TO_TRIANGLES
 from .evaluation import METHODS, Progress, cycle_errors, surface_distance
-from .file_io import FORMATS, FileError, check_writable, extension_of, imported_mesh, write_mesh, write_text
-from .mesh_data import mesh_points, mesh_polygons, triangulated_polygons
+from .file_io import (FORMATS, FileError, check_writable, extension_of, imported_mesh, read_mesh_arrays,
+                      write_mesh, write_text)
 
 PROG = "simplex_dual"
 
@@ -188,17 +188,9 @@ def convert_command(args):
 
 
 def read_arrays(path, object_name=None, triangulate=False):
-    """(points (n, 3), corner_verts, face_offsets[, split count]) of a mesh file."""
+    """:func:`file_io.read_mesh_arrays`, its errors naming the file."""
     try:
-        extension_of(path)
-        with imported_mesh(path, object_name) as mesh:
-            points = mesh_points(mesh)
-            if len(mesh.polygons) == 0:
-                raise MeshError("empty", "the mesh has no faces")
-            if triangulate:
-                F, split = triangulated_polygons(mesh)
-                return points, F, split
-            return (points, *mesh_polygons(mesh))
+        return read_mesh_arrays(path, object_name, triangulate)
     except (FileError, MeshError) as error:
         raise about(path, error) from None
 
@@ -227,7 +219,7 @@ def cycle_command(args):
     if args.cycles < 1:
         raise UsageError("--cycles must be at least 1")
     check_json_target(args, [args.input])
-    V, F, _ = read_arrays(args.input, args.object, triangulate=True)
+    V, _, _, F = read_arrays(args.input, args.object, triangulate=True)
     quiet = args.quiet or args.cycles < 10
     progress = None if quiet else Progress(lambda line: print(line, file=sys.stderr, flush=True),
                                            os.path.basename(args.input))
@@ -247,7 +239,7 @@ def cycle_command(args):
 
 def compare_command(args):
     check_json_target(args, [args.a, args.b])
-    A, B = read_arrays(args.a), read_arrays(args.b)
+    A, B = read_arrays(args.a)[:3], read_arrays(args.b)[:3]
     summary = surface_distance(A, B, args.samples)
     summary.pop("vertex_distances")
     data = {"a": args.a, "b": args.b, **summary}
@@ -264,8 +256,8 @@ def inspect_arrays(points, corner_verts, face_offsets):
     stats = mesh_statistics(points.shape[0], corner_verts, face_offsets)
     stats.pop("problem_edges")
     stats.pop("problem_vertices")
-    if stats["kind"] == "simplex":
-        topology = DualTopology.from_simplex(corner_verts, face_offsets, points.shape[0])
+    topology = stats.pop("dual")
+    if topology is not None:
         angle = simplex_geometry(points, topology.neighbours).angle
         angle = angle[np.isfinite(angle)]
         stats["simplex_angle"] = {"min": float(angle.min()), "max": float(angle.max()),
@@ -275,7 +267,7 @@ def inspect_arrays(points, corner_verts, face_offsets):
 
 def inspect_command(args):
     check_json_target(args, [args.input])
-    stats = {"input": args.input, **inspect_arrays(*read_arrays(args.input, args.object))}
+    stats = {"input": args.input, **inspect_arrays(*read_arrays(args.input, args.object)[:3])}
     if args.json:
         write_json(args.json, stats)
     else:
@@ -297,7 +289,7 @@ def report_command(args):
     if not os.path.isdir(parent):
         raise InputError(f"{args.output}: the folder it would go in does not exist")
     for path in args.inputs:  # every input is read and validated before anything is written
-        V, F, _ = read_arrays(path, triangulate=True)
+        V, _, _, F = read_arrays(path, triangulate=True)
         try:
             DualTopology.from_triangles(F, len(V))
         except MeshError as error:

@@ -12,6 +12,9 @@ import tempfile
 import bpy
 import numpy as np
 
+from ..core import MeshError
+from .mesh_data import mesh_points, mesh_polygons, triangulated_polygons
+
 FORMATS = (".ply", ".obj", ".stl", ".blend")
 AXES = {"forward_axis": "Y", "up_axis": "Z"}
 
@@ -89,6 +92,20 @@ def remove(objects, meshes):
         bpy.data.objects.remove(obj)
     for mesh in meshes:
         bpy.data.meshes.remove(mesh)
+
+
+def read_mesh_arrays(path, object_name=None, triangulate=False):
+    """(points (n, 3), corner_verts (k,), face_offsets (f+1,), triangles (m, 3) or None) of a file.
+
+    ``triangulate`` also gives the faces as triangles (quads and n-gons split, vertex
+    indices kept). Raises FileError or MeshError (an empty mesh).
+    """
+    extension_of(path)
+    with imported_mesh(path, object_name) as mesh:
+        if len(mesh.polygons) == 0:
+            raise MeshError("empty", "the mesh has no faces")
+        triangles = triangulated_polygons(mesh)[0] if triangulate else None
+        return (mesh_points(mesh), *mesh_polygons(mesh), triangles)
 
 
 def import_file(path, ext):

@@ -18,7 +18,7 @@ from mathutils import Vector
 from ..core import DEFAULT_W, colormap
 from .conversion import CONVERTERS, TO_SIMPLEX, TO_TRIANGLES
 from .evaluation import METHODS, Progress, cycle_errors, surface_distance
-from .file_io import blender_output_silenced, imported_mesh, write_mesh, write_text
+from .file_io import blender_output_silenced, imported_mesh, read_mesh_arrays, write_mesh, write_text
 from .mesh_data import mesh_points, mesh_polygons, new_mesh, triangulated_polygons
 from .plots import line_plot_svg
 
@@ -99,11 +99,10 @@ def write_coloured(points, corner_verts, offsets, rgba, path):
     return os.path.basename(path)
 
 
-def round_trip_file(source, target, method):
-    """TM -> SM -> TM of file ``source`` with ``method`` written to ``target`` (PLY)."""
+def write_round_trip(mesh, target, method):
+    """TM -> SM -> TM of bpy ``mesh`` with ``method``, written to ``target`` (PLY) as ``to-triangles`` writes it."""
     core_method = METHODS[method]
-    with imported_mesh(source) as mesh:
-        simplex = CONVERTERS[TO_SIMPLEX](mesh, "simplex", core_method, DEFAULT_W).mesh
+    simplex = CONVERTERS[TO_SIMPLEX](mesh, "simplex", core_method, DEFAULT_W).mesh
     try:
         back = CONVERTERS[TO_TRIANGLES](simplex, "round_trip", core_method, DEFAULT_W).mesh
     finally:
@@ -114,25 +113,21 @@ def round_trip_file(source, target, method):
         bpy.data.meshes.remove(back)
 
 
-def read(path):
-    with imported_mesh(path) as mesh:
-        points, (cv, offsets) = mesh_points(mesh), mesh_polygons(mesh)
-        triangles, _ = triangulated_polygons(mesh)
-    return points, cv, offsets, triangles
-
-
 def mesh_report(path, folder, methods, cycles, say):
     """Everything about one input; returns its report.json entry."""
     stem = os.path.splitext(os.path.basename(path))[0]
     os.makedirs(folder, exist_ok=True)
-    points, cv, offsets, triangles = read(path)
+    with imported_mesh(path) as mesh:  # read once, converted once per method
+        points, (cv, offsets) = mesh_points(mesh), mesh_polygons(mesh)
+        triangles, _ = triangulated_polygons(mesh)
+        for method in methods:
+            write_round_trip(mesh, os.path.join(folder, f"{method}.ply"), method)
     entry = {"input": path, "name": stem, "vertices": int(len(points)), "faces": int(len(offsets) - 1),
              "methods": {}}
     for method in methods:
         started = time.perf_counter()
         result = os.path.join(folder, f"{method}.ply")
-        round_trip_file(path, result, method)
-        back = read(result)
+        back = read_mesh_arrays(result)
         summary = surface_distance((points, cv, offsets), back[:3])
         distances = summary.pop("vertex_distances")
         entry["methods"][method] = {"distance": summary, "round_trip": os.path.basename(result),
