@@ -15,7 +15,7 @@ import numpy as np
 
 from .dual_topology import DualTopology
 from .errors import MeshError, refuse_if
-from .geometry import cross, gather, norm, normalize, vertex_normals
+from .geometry import chunks, cross, gather, norm, normalize, vertex_normals
 from .tangent_planes import (DEFAULT_SHARPEN, DEFAULT_W, normalized_weights, tangent_plane_points,
                              tangential_sharpening)
 
@@ -90,10 +90,8 @@ def simplex_points(V, topology, method=TANGENT_PLANES, w=DEFAULT_W):
         return P.T
     normals, area = vertex_normals(Vt, topology.triangles, Vt.shape[1])
     for target, face in faces:
-        if face.size:
-            corners = face.T                                            # (L, f)
-            alpha = normalized_weights(area[corners])                   # eq. 22
-            P[:, target] = tangent_plane_points(gather(Vt, corners), gather(normals, corners), alpha, w).T
+        if face.size:  # plane weights: the corners' incident areas (eq. 22)
+            P[:, target] = tangent_plane_points(Vt, normals, area, np.ascontiguousarray(face.T), w)
     return P.T
 
 
@@ -128,12 +126,22 @@ def face_groups(topology, faces):
             for L in np.unique(sizes)]
 
 
-def face_centroids(Pt, topology, faces):
-    """(3, N) with the mean of each listed simplex face's vertices in its column (others 0); Pt (3, S)."""
+def face_centers_and_normals(Pt, normals, weights, topology):
+    """Centroid (3, N) and mean plane normal (3, N) of every simplex face, Pt (3, S).
+
+    The normal is the alpha-weighted mean of the corner normals, normalised (zero if
+    they cancel); weights (S,) as in :func:`.tangent_planes.tangent_plane_points`.
+    """
     centroid = np.zeros((3, topology.n_vertices))
-    for group, corners in face_groups(topology, faces):
-        centroid[:, group] = gather(Pt, corners).mean(axis=1)
-    return centroid
+    face_normal = np.zeros((3, topology.n_vertices))
+    every_face = np.arange(topology.n_vertices)
+    for faces, corners in face_groups(topology, every_face):
+        for block in chunks(faces.size):
+            idx, target = corners[:, block], faces[block]
+            centroid[:, target] = np.take(Pt, idx, axis=1).mean(axis=1)
+            alpha = normalized_weights(np.take(weights, idx))
+            face_normal[:, target] = normalize((alpha * np.take(normals, idx, axis=1)).sum(axis=1))
+    return centroid, face_normal
 
 
 def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN):
@@ -152,33 +160,29 @@ def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpe
             V[:, faces] = gather(Pt, corners).mean(axis=1)
         return V.T
     normals, radii = simplex_normals_and_radii(Pt, topology)
-    points = [gather(Pt, corners) for _, corners in groups]                          # (3, L, f) each
-    corner_normals = [gather(normals, corners) for _, corners in groups]
-    alphas = [normalized_weights(radii[corners] ** 2) for _, corners in groups]     # eq. 23
+    weights = radii ** 2                                                            # eq. 23
     shift = [None] * len(groups)
     if sharpen:
-        centroid = face_centroids(Pt, topology, topology.boundary_vertices)
-        face_normal = np.zeros((3, topology.n_vertices))
-        for (faces, _), p, n, alpha in zip(groups, points, corner_normals, alphas):
-            centroid[:, faces] = p.mean(axis=1)
-            face_normal[:, faces] = normalize((alpha * n).sum(axis=1))
+        centroid, face_normal = face_centers_and_normals(Pt, normals, weights, topology)
         full = tangential_sharpening(centroid, face_normal, topology.edges, sharpen)
         shift = [gather(full, faces) for faces, _ in groups]
-    for (faces, _), p, n, alpha, s in zip(groups, points, corner_normals, alphas, shift):
-        V[:, faces] = tangent_plane_points(p, n, alpha, w, center_shift=s).T
+    for (faces, corners), s in zip(groups, shift):
+        V[:, faces] = tangent_plane_points(Pt, normals, weights, corners, w, center_shift=s)
     return V.T
 
 
-def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W):
+def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W, corner_edge=None):
     """Triangulation -> simplex mesh (paper section 3).
 
     vertices: (n, 3) float; triangles: (m, 3) int, counter-clockwise, manifold.
+    corner_edge: optional (3m,) edge id of every corner, when the caller has them.
     Raises :class:`MeshError` naming the problem and the offending elements.
     """
     check_method(method, w)
     F = np.asarray(triangles)
     V = np.asarray(vertices, dtype=np.float64)
-    topology = DualTopology.from_triangles(F, n_vertices=V.shape[0] if V.ndim == 2 else None)
+    topology = DualTopology.from_triangles(F, n_vertices=V.shape[0] if V.ndim == 2 else None,
+                                           corner_edge=corner_edge)
     V = check_points(V, int(F.max()) + 1, "vertices")[topology.source_vertex]
     P = simplex_points(V, topology, method, w)
     lead = np.full(topology.n_simplex_vertices, -1, dtype=np.int64)
@@ -188,18 +192,19 @@ def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W):
 
 
 def to_triangles(points, corner_verts, face_offsets, lead_face=None,
-                 method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN):
+                 method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN, corner_edge=None):
     """Simplex mesh -> triangulation (paper section 4).
 
     points: (S, 3) float; corner_verts (k,), face_offsets (f+1,) polygon faces.
     lead_face: optional (S,) from :func:`to_simplex`, to restore each triangle's first corner.
+    corner_edge: optional (k,) edge id of every corner, when the caller has them.
     Raises :class:`MeshError` naming the problem and the offending elements.
     """
     check_method(method, w)
     P = np.asarray(points, dtype=np.float64)
     if P.ndim != 2:
         raise MeshError("bad_points", f"expected (n, 3) points, got shape {P.shape}")
-    topology = DualTopology.from_simplex(corner_verts, face_offsets, P.shape[0], lead_face)
+    topology = DualTopology.from_simplex(corner_verts, face_offsets, P.shape[0], lead_face, corner_edge)
     used = np.zeros(P.shape[0], dtype=bool)
     used[topology.face_corner_verts] = True
     P = check_points(np.where(used[:, None], P, 0.0), P.shape[0], "points")

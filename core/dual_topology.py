@@ -97,8 +97,11 @@ class DualTopology:
         return np.flatnonzero(mask)
 
     @classmethod
-    def from_triangles(cls, triangles, n_vertices=None):
+    def from_triangles(cls, triangles, n_vertices=None, corner_edge=None):
         """Validate a triangulation (m, 3) and build its dual.
+
+        ``corner_edge`` (3m,) optional: each corner's edge id, when known (Blender's
+        ``.corner_edge``), spares the sort that finds the edges; see :func:`.half_edges`.
 
         Refuses with :class:`MeshError` (indices in the caller's numbering): bad indices,
         triangles repeating a vertex, non-manifold edges or vertices, inconsistent
@@ -112,7 +115,7 @@ class DualTopology:
         n = int(F.max()) + 1 if n_vertices is None else int(n_vertices)
         offsets = face_offsets_of_triangles(m)
         corner_verts, _ = check_polygons(F.ravel(), offsets, n)
-        he = half_edges(corner_verts, offsets, n)
+        he = half_edges(corner_verts, offsets, n, corner_edge=corner_edge)
         rings = vertex_rings(corner_verts, he, n)
 
         used = rings.valence > 0
@@ -179,12 +182,13 @@ class DualTopology:
         )
 
     @classmethod
-    def from_simplex(cls, corner_verts, face_offsets, n_points, lead_face=None):
+    def from_simplex(cls, corner_verts, face_offsets, n_points, lead_face=None, corner_edge=None):
         """Validate a simplex mesh (polygon CSR over ``n_points`` vertices) and build its dual.
 
         Every vertex must have 3 neighbours, except the boundary corners of the
         convention above; ``lead_face`` (n_points,) optional, entries that are not one
-        of the vertex's faces are ignored. Loose points are left out (counted).
+        of the vertex's faces are ignored; ``corner_edge`` as in :meth:`from_triangles`.
+        Loose points are left out (counted).
         Refuses with :class:`MeshError`: everything :meth:`from_triangles` refuses, plus
         ``not_3_connected`` and ``bad_boundary``.
         """
@@ -193,7 +197,7 @@ class DualTopology:
         N = offsets.size - 1
         if N == 0:
             raise MeshError("empty", "the simplex mesh has no faces", (), "FACE")
-        he = half_edges(cv, offsets, S)
+        he = half_edges(cv, offsets, S, corner_edge=corner_edge)
         rings = vertex_rings(cv, he, S)
         valence, is_boundary = rings.valence, rings.is_boundary
         is_interior = (valence == 3) & ~is_boundary

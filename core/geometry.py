@@ -6,6 +6,13 @@ is a contiguous elementwise one (2-4x faster in numpy than (..., 3) rows).
 
 import numpy as np
 
+CHUNK = 16384  # elements per block: keeps a block's (CHUNK,) float64 rows in cache
+
+
+def chunks(n):
+    """Slices covering ``range(n)``, CHUNK long: per-element work done block by block."""
+    return (slice(s, min(s + CHUNK, n)) for s in range(0, n, CHUNK))
+
 
 def gather(vectors, index):
     """``vectors[:, index]`` for (3, n) arrays: np.take is ~3x faster than fancy indexing."""
@@ -47,17 +54,17 @@ def vertex_normals(Vt, F, n_vertices):
     Vt: (3, n) vertex positions; F: (m, 3) triangles.
     Returns (normals (3, n) unit or zero, incident_area (n,)): zero-area triangles add nothing.
     """
-    p0, p1, p2 = (gather(Vt, F[:, k]) for k in range(3))
+    corners = np.ascontiguousarray(F.T)                  # (3, m): one bincount per component
+    p0, p1, p2 = (gather(Vt, corners[k]) for k in range(3))
     e0, e1, e2 = p1 - p0, p2 - p1, p0 - p2                # the edge leaving each corner
     face_cross = cross(e2, e0)                            # (p1 - p0) x (p2 - p0)
     double_area = norm(face_cross)
     face_normal = face_cross / np.where(double_area > 0, double_area, np.inf)
-    normals = np.zeros((3, n_vertices))
-    incident_area = np.zeros(n_vertices)
     # At every corner |e_out x e_in| is twice the triangle's area: one norm serves all three.
-    for k, (leaving, entering) in enumerate(((e0, e2), (e1, e0), (e2, e1))):
-        angle = np.arctan2(double_area, -dot(leaving, entering))
-        for c in range(3):
-            normals[c] += np.bincount(F[:, k], weights=face_normal[c] * angle, minlength=n_vertices)
-        incident_area += np.bincount(F[:, k], weights=double_area, minlength=n_vertices)
+    angle = np.stack([np.arctan2(double_area, -dot(leaving, entering))
+                      for leaving, entering in ((e0, e2), (e1, e0), (e2, e1))])     # (3 corners, m)
+    flat = corners.ravel()
+    normals = np.stack([np.bincount(flat, weights=(face_normal[c] * angle).ravel(), minlength=n_vertices)
+                        for c in range(3)])
+    incident_area = np.bincount(flat, weights=np.tile(double_area, 3), minlength=n_vertices)
     return normalize(normals), 0.5 * incident_area

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .geometry import cross, dot, gather, norm, normalize
+from .geometry import chunks, cross, dot, norm
 
 
 @dataclass(frozen=True)
@@ -46,12 +46,31 @@ class SimplexGeometry:
 
 
 def simplex_geometry(points, neighbours):
-    """Compute :class:`SimplexGeometry` of points (S, 3) with neighbour indices (S, 3), -1 = none."""
+    """Compute :class:`SimplexGeometry` of points (S, 3) with neighbour indices (S, 3), -1 = none.
+
+    Computed block by block (components first), so temporaries stay in cache.
+    """
     S = points.shape[0]
-    has = neighbours[:, 0] >= 0
     Pt = np.ascontiguousarray(points.T)
-    a, b, c = (gather(Pt, neighbours[has, k]) for k in range(3))
-    p = gather(Pt, np.flatnonzero(has))
+    scalars = {key: np.full(S, np.nan) for key in ("angle", "radius", "height", "distance")}
+    vectors = {key: np.full((3, S), np.nan) for key in ("metric", "normal", "center")}
+    rows = np.flatnonzero(neighbours[:, 0] >= 0)
+    ring = np.ascontiguousarray(neighbours[rows].T)                    # (3, s)
+    for block in chunks(rows.size):
+        target = rows[block]
+        values = vertex_simplex_geometry(np.take(Pt, target, axis=1), np.take(Pt, ring[:, block], axis=1))
+        for key, value in values.items():
+            if key in scalars:
+                scalars[key][target] = value
+            else:
+                vectors[key][:, target] = value
+    return SimplexGeometry(metric=vectors["metric"].T, normal=vectors["normal"].T, center=vectors["center"].T,
+                           **scalars)
+
+
+def vertex_simplex_geometry(p, neighbours):
+    """Eqs. (2)-(3) for s vertices: p (3, s), neighbours (3, 3 neighbours, s) -> dict of rows."""
+    a, b, c = neighbours[:, 0], neighbours[:, 1], neighbours[:, 2]
     ab, ac, ap = b - a, c - a, p - a
     n = cross(ab, ac)
     n2 = dot(n, n)
@@ -67,20 +86,9 @@ def simplex_geometry(points, neighbours):
     with np.errstate(divide="ignore", invalid="ignore"):
         e2 = (d11 * d20 - d01 * d21) / n2
         e3 = (d00 * d21 - d01 * d20) / n2
-    e1 = 1.0 - e2 - e3
     d = norm(C - h)
-    rho = np.arctan2(2.0 * r * H, r * r - d * d - H * H)
-    out = {key: np.full((S,) + shape, np.nan) for key, shape in
-           (("angle", ()), ("metric", (3,)), ("radius", ()), ("normal", (3,)),
-            ("center", (3,)), ("height", ()), ("distance", ()))}
-    out["angle"][has] = rho
-    out["metric"][has] = np.stack([e1, e2, e3], axis=1)
-    out["radius"][has] = r
-    out["normal"][has] = N.T
-    out["center"][has] = C.T
-    out["height"][has] = H
-    out["distance"][has] = d
-    return SimplexGeometry(**out)
+    return {"angle": np.arctan2(2.0 * r * H, r * r - d * d - H * H), "metric": np.stack([1.0 - e2 - e3, e2, e3]),
+            "radius": r, "normal": N, "center": C, "height": H, "distance": d}
 
 
 def height_from_angle(r, d, rho):

@@ -32,26 +32,34 @@ solve SPD, the output finite and |q - c| <= max |p_i - c| / KAPPA_MIN = 2 radii.
 
 import numpy as np
 
+from .geometry import chunks
+
 DEFAULT_W = 1.0 / 6.0
 DEFAULT_SHARPEN = 2.0 / 3.0
 KAPPA_MIN = 0.5
 KAPPA_MAX = 2.0
-CHUNK = 16384  # faces per batch: keeps the solver's (f,) rows in cache
 
 
-def tangent_plane_points(points, normals, alpha, w=DEFAULT_W, kappa_range=(KAPPA_MIN, KAPPA_MAX),
-                         center_shift=None):
-    """Dual vertices of f faces, solved in cache-sized chunks; see :func:`solve_faces`."""
-    f = points.shape[2]
-    out = np.empty((f, 3))
-    for s in range(0, f, CHUNK):
-        e = min(s + CHUNK, f)
-        shift = None if center_shift is None else center_shift[:, s:e]
-        out[s:e] = solve_faces(points[:, :, s:e], normals[:, :, s:e], alpha[:, s:e], w, kappa_range, shift)
+def tangent_plane_points(positions, normals, weights, corners, w=DEFAULT_W,
+                         kappa_range=(KAPPA_MIN, KAPPA_MAX), center_shift=None):
+    """Dual vertices (3, f) of f faces with L corners each; see :func:`solve_faces`.
+
+    positions, normals: (3, n) per vertex of the faces' mesh (normals unit or zero);
+    weights: (n,) raw plane weights, normalised per face into alpha (eq. 22 or 23);
+    corners: (L, f) vertex ids of each face; center_shift: optional (3, f).
+    Corners are gathered block by block, so no (3, L, f) array is ever built.
+    """
+    f = corners.shape[1]
+    out = np.empty((3, f))
+    for block in chunks(f):
+        idx = corners[:, block]
+        shift = None if center_shift is None else center_shift[:, block]
+        solve_faces(np.take(positions, idx, axis=1), np.take(normals, idx, axis=1),
+                    normalized_weights(np.take(weights, idx)), w, kappa_range, shift, out=out[:, block])
     return out
 
 
-def solve_faces(points, normals, alpha, w, kappa_range, center_shift):
+def solve_faces(points, normals, alpha, w, kappa_range, center_shift, out=None):
     """Dual vertices of f faces with L corners each (eq. 6 with beta from eq. 19).
 
     points, normals: (3, L, f) components first, faces last: corner positions and unit
@@ -59,7 +67,7 @@ def solve_faces(points, normals, alpha, w, kappa_range, center_shift):
     alpha: (L, f) plane weights summing to 1 per face. w: the paper's w for triangles.
     center_shift: optional (3, f) displacement of the point term's center from the
         centroid (see :func:`tangential_sharpening`); the bound on |q - c| grows by it.
-    Returns (f, 3) float64, always finite.
+    Returns (3, f) float64, always finite, written into ``out`` when given.
 
     Written as a few hundred operations on contiguous (f,) rows (loops run over the 3
     components and L corners only): numpy is memory-bound here, and this touches each
@@ -89,7 +97,10 @@ def solve_faces(points, normals, alpha, w, kappa_range, center_shift):
     M[3] += kappa
     M[5] += kappa
     x = solve_spd3(M, g)
-    return np.stack([c[k] + x[k] for k in dims], axis=1)
+    out = np.empty((3, c[0].size)) if out is None else out
+    for k in dims:
+        np.add(c[k], x[k], out=out[k])
+    return out
 
 
 def solve_spd3(M, g):

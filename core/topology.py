@@ -89,7 +89,8 @@ def corner_cycles(face_offsets):
     return face_of_corner, next_corner, prev_corner
 
 
-def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True, with_edges=False):
+def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True, with_edges=False,
+               corner_edge=None):
     """Build :class:`HalfEdges` for a validated polygon mesh.
 
     With ``require_manifold`` (default), refuses edges used by more than two faces
@@ -98,16 +99,36 @@ def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True,
     pairs only edges used exactly twice in opposite directions.
 
     One sort does it all: the key of half-edge a->b is (min, max, a > b), so the two
-    halves of a good edge sort next to each other with different direction bits.
+    halves of a good edge sort next to each other with different direction bits. The
+    corner index rides in the key's low bits when they fit in 63, because sorting values
+    is about twice as fast as ``argsort`` and leaves the sorted keys in hand.
+
+    ``corner_edge`` (k,) int, optional: the edge of every corner when the caller already
+    knows them (Blender stores them as ``.corner_edge``); twins are then paired in
+    O(k) without the sort. Not combinable with ``with_edges``.
     """
     face_of_corner, next_corner, prev_corner = corner_cycles(face_offsets)
     k = corner_verts.size
     src = corner_verts
     dst = corner_verts[next_corner]
-    lo = np.minimum(src, dst)
-    key = ((lo * np.int64(n_vertices) + (src + dst - lo)) << 1) | (src > dst)
-    order = np.argsort(key)
-    sorted_key = key[order]
+    if corner_edge is not None:
+        twin = twins_from_corner_edges(src, dst, np.asarray(corner_edge, dtype=np.int64), require_manifold)
+        return HalfEdges(face_of_corner, next_corner, prev_corner, twin)
+    key = np.minimum(src, dst)                                 # built in place: (lo * n + hi) << 1 | a > b
+    key *= n_vertices
+    key += np.maximum(src, dst)
+    key <<= 1
+    key |= src > dst
+    corner_bits = max(int(k - 1).bit_length(), 1)
+    if (2 * int(n_vertices) ** 2).bit_length() + corner_bits <= 63:
+        packed = key << corner_bits
+        packed |= np.arange(k, dtype=np.int64)
+        packed.sort()
+        order = packed & ((1 << corner_bits) - 1)
+        sorted_key = packed >> corner_bits
+    else:
+        order = np.argsort(key)
+        sorted_key = key[order]
     edge_key = sorted_key >> 1
     same_edge = edge_key[1:] == edge_key[:-1]                  # (k-1,) position i pairs with i+1
     triple = np.flatnonzero(edge_key[2:] == edge_key[:-2])
@@ -118,8 +139,9 @@ def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True,
         def pairs_at(positions):
             key_ = edge_key[positions]
             return np.unique(np.stack([key_ // n_vertices, key_ % n_vertices], axis=1), axis=0)
-        refuse_edges(pairs_at(np.flatnonzero(crowded)), "non_manifold_edges",
-                     "edges shared by more than two faces")
+        if triple.size:
+            refuse_edges(pairs_at(np.flatnonzero(crowded)), "non_manifold_edges",
+                         "edges shared by more than two faces")
         refuse_edges(pairs_at(np.flatnonzero(same_direction)), "inconsistent_orientation",
                      "edges whose two faces disagree on orientation")
     pairs = same_edge & ~same_direction
@@ -140,6 +162,42 @@ def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True,
     edges = np.stack([first_key // n_vertices, first_key % n_vertices], axis=1)
     return HalfEdges(face_of_corner, next_corner, prev_corner, twin,
                      edge_of_corner, edges, np.diff(np.append(run_starts, k)))
+
+
+def twins_from_corner_edges(src, dst, corner_edge, require_manifold=True):
+    """(k,) twin of every half-edge src -> dst (k,) given each corner's edge id (k,); -1 if none.
+
+    One scatter leaves one corner per edge; every other corner pairs with it, and the
+    pair counts when the edge has exactly two corners. Refusals as :func:`half_edges`.
+    """
+    k = corner_edge.size
+    if k and corner_edge.min() < 0:
+        raise MeshError("malformed", "negative corner edge indices", (), "EDGE")
+    n_edges = int(corner_edge.max()) + 1 if k else 0
+    corners_per_edge = np.bincount(corner_edge, minlength=n_edges)
+    corner = np.arange(k, dtype=np.int64)
+    kept = np.empty(n_edges, dtype=np.int64)
+    kept[corner_edge] = corner
+    partner = kept[corner_edge]
+    b = np.flatnonzero(partner != corner)
+    a = partner[b]
+    two = corners_per_edge[corner_edge[b]] == 2
+    a, b = a[two], b[two]
+    opposite = src[a] == dst[b]
+    if not (opposite | (src[a] == src[b])).all():
+        raise MeshError("malformed", "corner edges disagree with the corners' vertices", (), "EDGE")
+    if require_manifold:
+        def pairs_of(corners):
+            return np.unique(np.stack([np.minimum(src[corners], dst[corners]),
+                                       np.maximum(src[corners], dst[corners])], axis=1), axis=0)
+        refuse_edges(pairs_of(kept[corners_per_edge > 2]), "non_manifold_edges",
+                     "edges shared by more than two faces")
+        refuse_edges(pairs_of(a[~opposite]), "inconsistent_orientation",
+                     "edges whose two faces disagree on orientation")
+    twin = np.full(k, -1, dtype=np.int64)
+    twin[a[opposite]] = b[opposite]
+    twin[b[opposite]] = a[opposite]
+    return twin
 
 
 @dataclass(frozen=True)
@@ -192,9 +250,12 @@ def vertex_rings(corner_verts, he, n_vertices):
     while active.size:
         following = successor[current]
         going = (following >= 0) & (following != first)
-        visited[active[~going]] = step
-        active, current, first = active[going], following[going], first[going]
-        position = position[going] + 1
+        if going.all():  # nobody finished: skip the compaction
+            current, position = following, position + 1
+        else:
+            visited[active[~going]] = step
+            active, current, first = active[going], following[going], first[going]
+            position = position[going] + 1
         ring[position] = current
         step += 1
     refuse_if(visited != valence, "non_manifold_vertices",

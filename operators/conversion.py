@@ -5,7 +5,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core import MeshError, simplex_geometry, to_simplex, to_triangles
-from .mesh_data import get_attribute, mesh_points, mesh_polygons, new_mesh, set_attribute, triangulated_polygons
+from .mesh_data import (get_attribute, mesh_corner_edges, mesh_points, mesh_polygons, new_mesh, set_attribute,
+                        triangulated_polygons)
 
 TO_SIMPLEX = "to_simplex"
 TO_TRIANGLES = "to_triangles"
@@ -39,7 +40,8 @@ def simplex_from_mesh(mesh, name, method, w):
     """Triangulation (quads and n-gons are triangulated first) -> new simplex mesh."""
     points = read_checked_points(mesh)
     triangles, split = triangulated_polygons(mesh)
-    sm = to_simplex(points, triangles, method, w)
+    corner_edge = None if split else mesh_corner_edges(mesh)  # Blender's edges spare the core a sort
+    sm = to_simplex(points, triangles, method, w, corner_edge=corner_edge)
     result = new_mesh(name, sm.points, sm.corner_verts, sm.face_offsets)
     write_simplex_attributes(result, sm)
     notes = []
@@ -74,7 +76,7 @@ def triangles_from_mesh(mesh, name, method, w):
     lead = get_attribute(mesh, LEAD_FACE)
     try:
         tm = to_triangles(points, corner_verts, offsets, None if lead is None else lead.astype(np.int64),
-                          method, w)
+                          method, w, corner_edge=mesh_corner_edges(mesh))
     except MeshError as error:
         if (np.diff(offsets) == 3).all() and error.kind == "not_3_connected":
             raise MeshError("is_triangulation",

@@ -31,6 +31,16 @@ def mesh_polygons(mesh):
     return corner_verts.astype(np.int64), np.append(starts, k).astype(np.int64)
 
 
+def mesh_corner_edges(mesh):
+    """(k,) int64 edge index of every face corner (Blender's ``.corner_edge``), or None if absent."""
+    attribute = mesh.attributes.get(".corner_edge")
+    if attribute is None or len(attribute.data) != len(mesh.loops):
+        return None
+    corner_edges = np.empty(len(mesh.loops), dtype=np.int32)
+    attribute.data.foreach_get("value", corner_edges)
+    return corner_edges.astype(np.int64)
+
+
 def new_mesh(name, points, corner_verts, face_offsets):
     """A new bpy mesh from (n, 3) points and polygon CSR; edges are derived by Blender."""
     mesh = bpy.data.meshes.new(name)
