@@ -4,7 +4,7 @@ Public API:
     to_simplex, to_triangles           the two conversions (paper sections 3 and 4)
     simplex_points, triangulation_points, DualTopology    geometry on a fixed topology
     simplex_geometry, rebuild_points   eqs. (2)-(5)
-    sample_surface, distance_summary, bounding_box_diagonal   Metro-style evaluation
+    metro_samples, sample_surface, distance_summary, bounding_box_diagonal   surface distance
     mesh_statistics                    what a mesh is (kind, genus, boundary loops, …)
     colormap                           values -> linear RGBA (viridis-like or diverging)
     MeshError                          the one error type, with offending indices
@@ -17,5 +17,6 @@ from .dual_topology import DualTopology
 from .errors import MeshError
 from .mesh_stats import mesh_statistics
 from .simplex_geometry import metric_deviation, rebuild_points, simplex_geometry
-from .surface_distance import bounding_box_diagonal, distance_summary, sample_surface
+from .surface_distance import (AREA, METRO, SAMPLINGS, bounding_box_diagonal, distance_summary, metro_samples,
+                               sample_surface)
 from .tangent_planes import DEFAULT_SHARPEN, DEFAULT_W

@@ -17,7 +17,7 @@ import time
 import bpy
 import numpy as np
 
-from ..core import DEFAULT_W, DualTopology, MeshError, mesh_statistics, simplex_geometry
+from ..core import DEFAULT_W, METRO, SAMPLINGS, DualTopology, MeshError, mesh_statistics, simplex_geometry
 from .conversion import CONVERTERS, TO_SIMPLEX, TO_TRIANGLES
 from .evaluation import METHODS, Progress, cycle_errors, surface_distance
 from .file_io import (FORMATS, FileError, check_writable, extension_of, imported_mesh, read_mesh_arrays,
@@ -72,7 +72,12 @@ def build_parser():
                             "mean and RMS as ratios of A's bounding-box diagonal.")
     p.add_argument("a", metavar="A")
     p.add_argument("b", metavar="B")
-    p.add_argument("--samples", type=int, default=None, help="face samples on A (default max(10 F, 100000))")
+    p.add_argument("--sampling", choices=SAMPLINGS, default=METRO,
+                   help="metro: the Metro tool's vertex, edge and face samples, as in the paper's Table 1 "
+                   "(default); area: area-uniform face samples, the paper's integral definition")
+    p.add_argument("--samples", type=int, default=None,
+                   help="sample budget on A (default: metro 10 per face of the larger mesh, "
+                   "area max(10 per face of A, 100000))")
     p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-' for stdout)")
 
     p = commands.add_parser("report", help="one-cycle distances, heat-map renders, error curves: index.html",
@@ -240,14 +245,15 @@ def cycle_command(args):
 def compare_command(args):
     check_json_target(args, [args.a, args.b])
     A, B = read_arrays(args.a)[:3], read_arrays(args.b)[:3]
-    summary = surface_distance(A, B, args.samples)
+    summary = surface_distance(A, B, args.samples, sampling=args.sampling)
     summary.pop("vertex_distances")
     data = {"a": args.a, "b": args.b, **summary}
     if args.json:
         write_json(args.json, data)
     else:
         print("  ".join(f"{key} {data[key]:.6g}" for key in ("min", "max", "mean", "rms")) +
-              f"  (ratios of A's bounding-box diagonal {data['diagonal']:.6g}; {data['samples']} samples)")
+              f"  (ratios of A's bounding-box diagonal {data['diagonal']:.6g}; {data['samples']} "
+              f"{data['sampling']} samples)")
     return 0
 
 

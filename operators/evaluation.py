@@ -5,9 +5,10 @@ import time
 import numpy as np
 from mathutils.bvhtree import BVHTree
 
-from ..core import (CENTER_OF_MASS, DEFAULT_W, DualTopology, TANGENT_PLANES, bounding_box_diagonal,
-                    distance_summary, sample_surface, simplex_points, triangulation_points)
-from ..core.surface_distance import fan_triangles, point_to_point_error
+from ..core import (AREA, CENTER_OF_MASS, DEFAULT_W, METRO, SAMPLINGS, DualTopology, TANGENT_PLANES,
+                    bounding_box_diagonal, distance_summary, metro_samples, sample_surface, simplex_points,
+                    triangulation_points)
+from ..core.surface_distance import METRO_SAMPLES_PER_FACE, fan_triangles, point_to_point_error
 
 
 def nearest_distances(tree, points):
@@ -30,20 +31,34 @@ def vertex_distances(points, surface):
     return nearest_distances(polygon_tree(*surface), points)
 
 
-def surface_distance(A, B, n_samples=None, seed=0):
+def surface_distance(A, B, n_samples=None, seed=0, sampling=METRO):
     """Distance from surface A to surface B, each (points, corner_verts, face_offsets).
 
-    Returns the summary of :func:`core.distance_summary` (ratios of the bounding-box
-    diagonal of A's face vertices) plus ``vertex_distances`` (n_A,), each A vertex's
-    distance to B. Loose vertices of A are not part of its surface and are not sampled.
+    ``sampling``: ``METRO`` (the Metro tool's samples, default budget 10 per face of the
+    larger mesh) or ``AREA`` (area-uniform; default max(10 per face of A, 100 000)), see
+    :mod:`core.surface_distance`. Returns the summary of :func:`core.distance_summary`
+    (ratios of the bounding-box diagonal of A's face vertices) plus ``vertex_distances``
+    (n_A,), each A vertex's distance to B. Loose vertices of A are not sampled.
     """
     VA, cvA, offA = A
     tree = polygon_tree(*B)
-    samples, _ = sample_surface(VA, fan_triangles(cvA, offA), n_samples, seed)
+    triangles = fan_triangles(cvA, offA)
     vertex_d = nearest_distances(tree, VA)
     used = np.zeros(len(VA), dtype=bool)
     used[cvA] = True  # loose vertices are not on surface A
-    summary = distance_summary(nearest_distances(tree, samples), vertex_d[used], bounding_box_diagonal(VA[used]))
+    diagonal = bounding_box_diagonal(VA[used])
+    if sampling == METRO:
+        budget = n_samples or METRO_SAMPLES_PER_FACE * max(len(triangles), int(np.sum(np.diff(B[2]) - 2)))
+        samples, n_vertices = metro_samples(VA, triangles, budget, seed)
+        # Metro's first samples are A's vertices, whose distances are already known.
+        distances = np.concatenate([vertex_d[used], nearest_distances(tree, samples[n_vertices:])])
+        summary = distance_summary(distances, diagonal)
+    elif sampling == AREA:
+        samples, _ = sample_surface(VA, triangles, n_samples, seed)
+        summary = distance_summary(nearest_distances(tree, samples), diagonal, extremes=vertex_d[used])
+    else:
+        raise ValueError(f"unknown sampling {sampling!r}; expected one of {', '.join(SAMPLINGS)}")
+    summary["sampling"] = sampling
     summary["vertex_distances"] = vertex_d
     return summary
 

@@ -93,8 +93,12 @@ def test_json_outputs(files):
     assert data["cycles"][0]["simplex_error"] == 0.0
     assert all(0 < c["triangulation_error"] < 0.01 for c in data["cycles"])
     out = run_cli("compare", files / "ball.ply", files / "ball.ply", "--json", files / "same.json")
-    same = json.load(open(files / "same.json"))
-    assert out.returncode == 0 and same["max"] < 1e-6 and same["samples"] > 100_000
+    same = json.load(open(files / "same.json"))                 # icosphere(2): 162 vertices, 320 faces
+    assert out.returncode == 0 and same["max"] < 1e-6 and same["sampling"] == "metro"
+    assert abs(same["samples"] - (10 * 320 - 162)) <= 1   # Metro's budget, 10 per face, less the vertices it counts twice
+    out = run_cli("compare", files / "ball.ply", files / "ball.ply", "--sampling", "area", "--json", "-")
+    area = json.loads(out.stdout)
+    assert out.returncode == 0 and area["sampling"] == "area" and area["samples"] > 100_000
     info = read_faces_json(files / "torus.ply")
     assert (info["genus"], info["boundary_loops"], info["euler"], info["kind"]) == (1, 0, 0, "triangulation")
     for key in ("vertices", "edges", "faces", "components", "non_manifold_edges", "non_manifold_vertices",

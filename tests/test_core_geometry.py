@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from simplex_dual.core import (DualTopology, bounding_box_diagonal, distance_summary, mesh_statistics,
-                               rebuild_points, sample_surface, simplex_geometry, to_simplex)
+                               metro_samples, rebuild_points, sample_surface, simplex_geometry,
+                               to_simplex)
 from simplex_dual.core.simplex_geometry import height_from_angle
 from simplex_dual.core.surface_distance import fan_triangles
 from meshes import icosphere, open_cap, torus_grid, two_components
@@ -76,8 +77,26 @@ def test_surface_samples_are_area_uniform_and_the_summary_is_a_ratio():
     assert len(points) == pytest.approx(50_000, rel=0.02)
     assert np.abs(np.linalg.norm(points, axis=1) - 1).max() < 0.02
     assert (np.bincount(triangle, minlength=len(F)) > 0).all()
-    summary = distance_summary(np.array([0.0, 2.0]), np.array([4.0]), 2.0)
+    summary = distance_summary(np.array([0.0, 2.0]), 2.0, extremes=np.array([4.0]))
     assert (summary["min"], summary["max"], summary["mean"], summary["rms"]) == (0.0, 2.0, 0.5, np.sqrt(2) / 2)
+    assert summary["samples"] == 3
+
+
+def test_metro_samples_follow_the_metro_budget_vertices_then_edges_then_faces():
+    V = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float)    # unit square, area 1
+    F = np.array([[0, 1, 2], [0, 2, 3]])
+    points, n_vertices = metro_samples(V, F, 4 + 400, seed=1)
+    assert n_vertices == 4
+    np.testing.assert_array_equal(points[:4], V)
+    # 400 left: sqrt(400) = 20 per unit length on 4 sides and the diagonal (108 in all); the faces
+    # get 400 - 108 - 4 (Metro subtracts its vertex samples twice).
+    assert len(points) == 4 + 108 + 288
+    bottom = points[(points[:, 1] == 0) & (points[:, 0] > 0) & (points[:, 0] < 1), 0]
+    np.testing.assert_allclose(np.sort(bottom), np.arange(1, 21) / 21)
+    on_faces = points[4 + 108:]
+    assert (on_faces >= 0).all() and (on_faces <= 1).all() and (on_faces[:, 2] == 0).all()
+    few, n = metro_samples(V, F, 3, seed=1)               # budget below the vertex count: vertices only
+    assert n == len(few) == 4
 
 
 def test_fan_triangles_cover_polygons():

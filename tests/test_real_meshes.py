@@ -25,25 +25,26 @@ def load(name):
         return mesh_points(mesh), triangulated_polygons(mesh)[0]
 
 
-def one_cycle(name, method):
+def one_cycle(name, method, sampling="area", n_samples=300_000):
     from simplex_dual.operators.evaluation import round_trip, surface_distance
 
     V, F = load(name)
     topology, original, back = round_trip(V, F, method)
     faces = (topology.triangles.ravel(), np.arange(0, topology.triangles.size + 1, 3))
-    summary = surface_distance((original, *faces), (back, *faces), n_samples=300_000)
-    return summary
+    return surface_distance((original, *faces), (back, *faces), n_samples=n_samples, sampling=sampling)
 
 
 @pytest.fixture(scope="module")
 def gains():
+    """gains(name, sampling) -> {max, mean, rms} %: Metro with its default budget, or area-uniform."""
     cache = {}
 
-    def gain(name):
-        if name not in cache:
-            com, ours = one_cycle(name, "center_of_mass"), one_cycle(name, "tangent_planes")
-            cache[name] = {k: 100 * (1 - ours[k] / com[k]) for k in ("max", "mean", "rms")}
-        return cache[name]
+    def gain(name, sampling):
+        if (name, sampling) not in cache:
+            budget = None if sampling == "metro" else 300_000
+            com, ours = (one_cycle(name, method, sampling, budget) for method in ("center_of_mass", "tangent_planes"))
+            cache[name, sampling] = {k: 100 * (1 - ours[k] / com[k]) for k in ("max", "mean", "rms")}
+        return cache[name, sampling]
     return gain
 
 
@@ -60,15 +61,20 @@ def test_higher_genus_round_trips_exactly(name, genus):
     assert len(V) - len(sm.points) / 2 == 2 * (1 - genus)       # eq. (1)
 
 
+@pytest.mark.parametrize("name, key", [(n, k) for n in PAPER_GAINS for k in ("max", "mean", "rms")])
+def test_table_1_gains_at_least_the_papers_measured_as_metro_does(gains, name, key):
+    assert gains(name, "metro")[key] >= PAPER_GAINS[name][key]
+
+
 @pytest.mark.parametrize("name, key", [(n, k) for n in PAPER_GAINS for k in ("max", "mean", "rms")
                                        if (n, k) != ("horse.ply", "rms")])
-def test_table_1_gains_at_least_the_papers(gains, name, key):
-    assert gains(name)[key] >= PAPER_GAINS[name][key]
+def test_table_1_gains_at_least_the_papers_with_area_uniform_samples(gains, name, key):
+    assert gains(name, "area")[key] >= PAPER_GAINS[name][key]
 
 
-@pytest.mark.xfail(strict=True, reason="measured 46.5 % against the paper's 48.1 % (docs/results.md)")
-def test_table_1_horse_rms_gain(gains):
-    assert gains("horse.ply")["rms"] >= PAPER_GAINS["horse.ply"]["rms"]
+@pytest.mark.xfail(strict=True, reason="area-uniform samples: 46.5 % against the paper's 48.1 % (docs/results.md)")
+def test_table_1_horse_rms_gain_with_area_uniform_samples(gains):
+    assert gains("horse.ply", "area")["rms"] >= PAPER_GAINS["horse.ply"]["rms"]
 
 
 def all_meshes():

@@ -41,14 +41,15 @@ def run(*args):
         raise SystemExit(f"simplex_dual {' '.join(map(str, args))} failed with status {status}")
 
 
-def one_cycle(path, method, work):
-    """TM -> SM -> TM with ``method``; surface distance from the original to the result."""
+def one_cycle(path, method, work, sampling="metro"):
+    """TM -> SM -> TM with ``method`` (converted once per method); distance from the original to the result."""
     stem = os.path.splitext(os.path.basename(path))[0]
     simplex, back, result = (os.path.join(work, f"{stem}-{method}{suffix}")
-                             for suffix in ("-sm.ply", "-tm.ply", ".json"))
-    run("to-simplex", path, "-o", simplex, "--method", method)
-    run("to-triangles", simplex, "-o", back, "--method", method)
-    run("compare", path, back, "--json", result)
+                             for suffix in ("-sm.ply", "-tm.ply", f"-{sampling}.json"))
+    if not os.path.exists(back):
+        run("to-simplex", path, "-o", simplex, "--method", method)
+        run("to-triangles", simplex, "-o", back, "--method", method)
+    run("compare", path, back, "--sampling", sampling, "--json", result)
     return json.load(open(result))
 
 
@@ -56,35 +57,56 @@ def gain(com, ours):
     return 100.0 * (1.0 - ours / com) if com > 0 else 0.0
 
 
+SAMPLING_TITLES = {
+    "metro": "samples as the Metro tool takes them (every vertex, points along every edge, points on the faces, "
+             "10 per face in all; the paper's instrument)",
+    "area": "area-uniform samples only (an unbiased estimate of the area integrals that define mean and RMS in "
+            "the paper; max(10 per face, 100,000))",
+}
+
+
 def table_1(work):
     lines = ["## Table 1: one cycle TM → SM → TM, distance from the original surface to the result",
              "",
-             "Ratios of the original's bounding-box diagonal; gain = 1 − tangent planes / center of mass.",
-             "",
-             "| mesh | | center of mass | tangent planes (ours) | gain (ours) | gain (paper) | paper: CoM / planes |",
-             "|---|---|---|---|---|---|---|"]
-    verdicts = []
+             "Ratios of the original's bounding-box diagonal; gain = 1 − tangent planes / center of mass. "
+             "The same results measured two ways: the paper measured with Metro, whose mean and RMS weigh "
+             "vertex and edge samples like face samples; the second way integrates over the area.",
+             ""]
+    for sampling, title in SAMPLING_TITLES.items():
+        lines += [f"### {sampling}: {title}", "",
+                  "| mesh | | center of mass | tangent planes (ours) | gain (ours) | gain (paper) |"
+                  " paper: CoM / planes |",
+                  "|---|---|---|---|---|---|---|"]
+        verdicts = []
+        for name, (label, paper) in PAPER.items():
+            com, ours = (one_cycle(os.path.join(MESHES, name), m, work, sampling) for m in METHODS)
+            lines.append(f"| {label} | min | {com['min']:.6f} | {ours['min']:.6f} | | | |")
+            for key in ("max", "mean", "rms"):
+                g, p = gain(com[key], ours[key]), paper[key]
+                lines.append(f"| | {key} | {com[key]:.6f} | {ours[key]:.6f} | {g:.1f} % | {p[2]:.1f} % | "
+                             f"{p[0]:.6f} / {p[1]:.6f} |")
+                verdicts.append((label, key, g, p[2]))
+        beaten = [v for v in verdicts if v[2] >= v[3]]
+        lines += ["", f"Our gain is at least the paper's in {len(beaten)} of {len(verdicts)} rows."]
+        missed = [f"{label} {key} ({g:.1f} % against {p:.1f} %)" for label, key, g, p in verdicts if g < p]
+        if missed:
+            lines.append("Short of the paper: " + ", ".join(missed) + ".")
+        lines.append("")
+    deviations = []
     for name, (label, paper) in PAPER.items():
-        com, ours = (one_cycle(os.path.join(MESHES, name), m, work) for m in METHODS)
-        for key in ("min", "max", "mean", "rms"):
-            g = gain(com[key], ours[key])
-            if key == "min":
-                lines.append(f"| {label} | min | {com[key]:.6f} | {ours[key]:.6f} | | | |")
-                continue
-            p = paper[key]
-            lines.append(f"| | {key} | {com[key]:.6f} | {ours[key]:.6f} | {g:.1f} % | {p[2]:.1f} % | "
-                         f"{p[0]:.6f} / {p[1]:.6f} |")
-            verdicts.append((label, key, g, p[2]))
-    beaten = [v for v in verdicts if v[2] >= v[3]]
-    lines += ["", f"Our gain is at least the paper's in {len(beaten)} of {len(verdicts)} rows."]
-    short = [f"{label} {key} ({g:.1f} % against {p:.1f} %)" for label, key, g, p in verdicts if g < p]
-    if short:
-        lines.append("Short of the paper: " + ", ".join(short) + ".")
+        com = one_cycle(os.path.join(MESHES, name), "center-of-mass", work, "metro")
+        deviations.append(label + " " + ", ".join(f"{key} {100 * (com[key] / paper[key][0] - 1):+.1f} %"
+                                                  for key in ("max", "mean", "rms")))
+    lines.append("Our center of mass (metro) against the paper's: " + "; ".join(deviations) + ". The means and "
+                 "RMS differ more than the max; the mesh files or the paper's center-of-mass code may differ, "
+                 "we cannot tell which.")
     return lines
 
 
 def every_mesh(work):
     lines = ["## Maximum error on every mesh in shared/data/meshes",
+             "",
+             "Metro's samples, as in Table 1.",
              "",
              "| mesh | samples | max, center of mass | max, tangent planes | gain | mean gain | RMS gain |",
              "|---|---|---|---|---|---|---|"]
