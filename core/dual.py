@@ -15,9 +15,8 @@ import numpy as np
 
 from .dual_topology import DualTopology
 from .errors import MeshError, refuse_if
-from .geometry import chunks, cross, gather, norm, normalize, vertex_normals
-from .tangent_planes import (DEFAULT_SHARPEN, DEFAULT_W, normalized_weights, tangent_plane_points,
-                             tangential_sharpening)
+from .geometry import chunks, cross, gather, norm, vertex_normals
+from .tangent_planes import DEFAULT_SHARPEN, DEFAULT_W, tangent_plane_points
 
 TANGENT_PLANES = "tangent_planes"
 CENTER_OF_MASS = "center_of_mass"
@@ -102,18 +101,22 @@ def simplex_normals_and_radii(Pt, topology):
     A near-degenerate neighbour triangle has a huge circumradius but an unreliable normal,
     so the radius is capped at the triangle's longest edge (eq. 23 weights by r^2).
     """
-    nb = topology.neighbours
-    has = nb[:, 0] >= 0
-    a, b, c = (gather(Pt, nb[has, k]) for k in range(3))
+    rows = np.flatnonzero(topology.neighbours[:, 0] >= 0)
+    ring = np.ascontiguousarray(topology.neighbours[rows].T)            # (3, s)
     normals = np.zeros_like(Pt)
     radii = np.zeros(Pt.shape[1])
-    face_cross = cross(b - a, c - a)
-    double_area = norm(face_cross)
-    normals[:, has] = face_cross / np.where(double_area > 0, double_area, np.inf)
-    ab, bc, ca = norm(b - a), norm(c - b), norm(a - c)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        circle = ab * bc * ca / (2.0 * double_area)                    # circumradius
-    radii[has] = np.minimum(np.where(double_area > 0, circle, np.inf), np.maximum(np.maximum(ab, bc), ca))
+    every = rows.size == Pt.shape[1]  # then blocks are slices, much cheaper to scatter into
+    for block in chunks(rows.size):
+        target = block if every else rows[block]
+        p = np.take(Pt, ring[:, block], axis=1)                         # (3, 3 neighbours, b)
+        a, b, c = p[:, 0], p[:, 1], p[:, 2]
+        face_cross = cross(b - a, c - a)
+        double_area = norm(face_cross)
+        normals[:, target] = face_cross / np.where(double_area > 0, double_area, np.inf)
+        ab, bc, ca = norm(b - a), norm(c - b), norm(a - c)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            circle = ab * bc * ca / (2.0 * double_area)                # circumradius
+        radii[target] = np.minimum(np.where(double_area > 0, circle, np.inf), np.maximum(np.maximum(ab, bc), ca))
     return normals, radii
 
 
@@ -126,22 +129,34 @@ def face_groups(topology, faces):
             for L in np.unique(sizes)]
 
 
-def face_centers_and_normals(Pt, normals, weights, topology):
-    """Centroid (3, N) and mean plane normal (3, N) of every simplex face, Pt (3, S).
-
-    The normal is the alpha-weighted mean of the corner normals, normalised (zero if
-    they cancel); weights (S,) as in :func:`.tangent_planes.tangent_plane_points`.
-    """
-    centroid = np.zeros((3, topology.n_vertices))
-    face_normal = np.zeros((3, topology.n_vertices))
-    every_face = np.arange(topology.n_vertices)
-    for faces, corners in face_groups(topology, every_face):
+def face_centroids(Pt, topology):
+    """(3, N) the centroid of every simplex face's vertices Pt (3, S)."""
+    centroid = np.empty((3, topology.n_vertices))
+    for faces, corners in face_groups(topology, np.arange(topology.n_vertices)):
         for block in chunks(faces.size):
-            idx, target = corners[:, block], faces[block]
-            centroid[:, target] = np.take(Pt, idx, axis=1).mean(axis=1)
-            alpha = normalized_weights(np.take(weights, idx))
-            face_normal[:, target] = normalize((alpha * np.take(normals, idx, axis=1)).sum(axis=1))
-    return centroid, face_normal
+            centroid[:, faces[block]] = np.take(Pt, corners[:, block], axis=1).mean(axis=1)
+    return centroid
+
+
+def triangle_sums(values, topology):
+    """(3, S): at each triangle's simplex vertex the sum of ``values`` (3, N) over its 3 vertices, else 0."""
+    sums = np.zeros((3, topology.n_simplex_vertices))
+    sums[:, topology.triangle_vertex] = sum(gather(values, topology.triangles[:, k]) for k in range(3))
+    return sums
+
+
+def neighbour_means(values, sums, faces, corners):
+    """(3, f) mean of ``values`` (3, N) over the edge neighbours of each of f interior vertices.
+
+    faces: (f,) the vertices; corners: (L, f) their simplex faces; sums: :func:`triangle_sums`.
+    Around an interior vertex j of valence L each neighbour lies in exactly two of its L
+    triangles, so the neighbours' mean is (sum over j's triangles of their sums - L x_j) / 2L:
+    half the mean triangle sum less half x_j, with no edge list.
+    """
+    mean_sum = np.empty((3, faces.size))
+    for block in chunks(faces.size):
+        mean_sum[:, block] = np.take(sums, corners[:, block], axis=1).mean(axis=1)
+    return 0.5 * (mean_sum - gather(values, faces))
 
 
 def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN):
@@ -161,13 +176,12 @@ def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpe
         return V.T
     normals, radii = simplex_normals_and_radii(Pt, topology)
     weights = radii ** 2                                                            # eq. 23
-    shift = [None] * len(groups)
     if sharpen:
-        centroid, face_normal = face_centers_and_normals(Pt, normals, weights, topology)
-        full = tangential_sharpening(centroid, face_normal, topology.edges, sharpen)
-        shift = [gather(full, faces) for faces, _ in groups]
-    for (faces, corners), s in zip(groups, shift):
-        V[:, faces] = tangent_plane_points(Pt, normals, weights, corners, w, center_shift=s)
+        centroid = face_centroids(Pt, topology)
+        sums = triangle_sums(centroid, topology)
+    for faces, corners in groups:
+        means = neighbour_means(centroid, sums, faces, corners) if sharpen else None
+        V[:, faces] = tangent_plane_points(Pt, normals, weights, corners, w, neighbour_means=means, sharpen=sharpen)
     return V.T
 
 

@@ -24,12 +24,13 @@ triangle starts at its smallest face index.
 """
 
 from dataclasses import dataclass
-from functools import cached_property
 
 import numpy as np
 
 from .errors import MeshError, refuse_if
 from .topology import check_polygons, face_offsets_of_triangles, half_edges, vertex_rings
+
+ROTATIONS = np.array([[0, 1, 2], [1, 2, 0], [2, 0, 1]])  # row k: the corners of a triangle starting at k
 
 
 @dataclass(frozen=True)
@@ -69,21 +70,6 @@ class DualTopology:
     @property
     def n_vertices(self):
         return self.face_offsets.size - 1
-
-    @cached_property
-    def edges(self):
-        """(E, 2) the triangulation's edges, each once, smaller vertex first, in no set order.
-
-        Triangle i's neighbour k lies across its edge (v_k, v_k+1): an edge is kept from the
-        side with the larger simplex id, or from its only triangle on the border.
-        """
-        own = self.triangle_vertex[:, None]
-        across = self.neighbours[self.triangle_vertex]
-        border = np.zeros(self.n_simplex_vertices, dtype=bool)
-        border[self.midpoint_vertex] = True
-        keep = border[across] | (across > own)
-        a, b = self.triangles[keep], np.roll(self.triangles, -1, axis=1)[keep]
-        return np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1)
 
     @property
     def lead_face(self):
@@ -223,7 +209,8 @@ class DualTopology:
         T = triangle_vertex.size
         if T == 0:
             raise MeshError("empty", "the simplex mesh has no vertex with 3 faces", (), "VERT")
-        tri_corners = ring_of(triangle_vertex, 3)  # (T, 3) counter-clockwise
+        closed = T == S  # every vertex a triangle's: rings are 3 corners each, in vertex order
+        tri_corners = rings.ring.reshape(S, 3) if closed else ring_of(triangle_vertex, 3)  # (T, 3) ccw
         tri_faces = he.face_of_corner[tri_corners]
         lead = tri_faces.argmin(axis=1)
         if lead_face is not None:
@@ -231,12 +218,17 @@ class DualTopology:
             if wanted.size == S:
                 hit = tri_faces == wanted[triangle_vertex][:, None]
                 lead = np.where(hit.any(axis=1), hit.argmax(axis=1), lead)
-        roll = (lead[:, None] + np.arange(3)) % 3
-        tri_corners = np.take_along_axis(tri_corners, roll, axis=1)
-        triangles = he.face_of_corner[tri_corners]
+        rotated = (3 * np.arange(T))[:, None] + np.take(ROTATIONS, lead, axis=0)   # each row from its lead
+        tri_corners = tri_corners.ravel()[rotated]
+        triangles = tri_faces.ravel()[rotated]
 
-        neighbours = np.full((S, 3), -1, dtype=np.int64)
-        neighbours[triangle_vertex] = cv[he.prev_corner[tri_corners]]
+        across = cv[he.prev_corner[tri_corners]]
+        if closed:
+            neighbours = across
+        else:
+            neighbours = np.full((S, 3), -1, dtype=np.int64)
+            for k in range(3):  # one column at a time: row-wise fancy assignment is several times slower
+                neighbours[triangle_vertex, k] = across[:, k]
         midpoint_vertex = np.flatnonzero(is_midpoint)
         mid_ring = ring_of(midpoint_vertex, 2)  # (B, 2): chain of its two faces
         neighbours[midpoint_vertex, 0] = cv[he.next_corner[mid_ring[:, 1]]]

@@ -56,9 +56,10 @@ def simplex_geometry(points, neighbours):
     vectors = {key: np.full((3, S), np.nan) for key in ("metric", "normal", "center")}
     rows = np.flatnonzero(neighbours[:, 0] >= 0)
     ring = np.ascontiguousarray(neighbours[rows].T)                    # (3, s)
+    every = rows.size == S  # then blocks are slices, much cheaper to scatter into than index arrays
     for block in chunks(rows.size):
-        target = rows[block]
-        values = vertex_simplex_geometry(np.take(Pt, target, axis=1), np.take(Pt, ring[:, block], axis=1))
+        target = block if every else rows[block]
+        values = vertex_simplex_geometry(Pt[:, target], np.take(Pt, ring[:, block], axis=1))
         for key, value in values.items():
             if key in scalars:
                 scalars[key][target] = value

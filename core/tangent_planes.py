@@ -32,7 +32,7 @@ solve SPD, the output finite and |q - c| <= max |p_i - c| / KAPPA_MIN = 2 radii.
 
 import numpy as np
 
-from .geometry import chunks
+from .geometry import chunks, normalize
 
 DEFAULT_W = 1.0 / 6.0
 DEFAULT_SHARPEN = 2.0 / 3.0
@@ -41,21 +41,28 @@ KAPPA_MAX = 2.0
 
 
 def tangent_plane_points(positions, normals, weights, corners, w=DEFAULT_W,
-                         kappa_range=(KAPPA_MIN, KAPPA_MAX), center_shift=None):
+                         kappa_range=(KAPPA_MIN, KAPPA_MAX), neighbour_means=None, sharpen=DEFAULT_SHARPEN):
     """Dual vertices (3, f) of f faces with L corners each; see :func:`solve_faces`.
 
     positions, normals: (3, n) per vertex of the faces' mesh (normals unit or zero);
     weights: (n,) raw plane weights, normalised per face into alpha (eq. 22 or 23);
-    corners: (L, f) vertex ids of each face; center_shift: optional (3, f).
+    corners: (L, f) vertex ids of each face. neighbour_means: optional (3, f), each
+    face's neighbours' mean centroid; with it the point term's center moves by
+    :func:`tangential_sharpening` (factor ``sharpen``), the face normal being the
+    alpha-weighted mean of its corner normals.
     Corners are gathered block by block, so no (3, L, f) array is ever built.
     """
     f = corners.shape[1]
     out = np.empty((3, f))
     for block in chunks(f):
         idx = corners[:, block]
-        shift = None if center_shift is None else center_shift[:, block]
-        solve_faces(np.take(positions, idx, axis=1), np.take(normals, idx, axis=1),
-                    normalized_weights(np.take(weights, idx)), w, kappa_range, shift, out=out[:, block])
+        points, corner_normals = np.take(positions, idx, axis=1), np.take(normals, idx, axis=1)
+        alpha = normalized_weights(np.take(weights, idx))
+        shift = None
+        if neighbour_means is not None:
+            face_normal = normalize((alpha * corner_normals).sum(axis=1))
+            shift = tangential_sharpening(points.mean(axis=1), face_normal, neighbour_means[:, block], sharpen)
+        solve_faces(points, corner_normals, alpha, w, kappa_range, shift, out=out[:, block])
     return out
 
 
@@ -129,8 +136,8 @@ def normalized_weights(raw):
         return np.where(total > 0, raw / total, 1.0 / raw.shape[0])
 
 
-def tangential_sharpening(centroids, normals, edges, sharpen=DEFAULT_SHARPEN):
-    """Tangential correction (3, N) of face centroids for the simplex -> triangulation step.
+def tangential_sharpening(centroids, normals, neighbour_means, sharpen=DEFAULT_SHARPEN):
+    """Tangential correction (3, f) of f face centroids for the simplex -> triangulation step.
 
     Beyond the paper. A round trip places each triangulation vertex at the centroid of
     its ring of triangle centers, which tangentially is V + (2/3) Lap(V) with Lap the
@@ -144,15 +151,8 @@ def tangential_sharpening(centroids, normals, edges, sharpen=DEFAULT_SHARPEN):
     repeated cycles stay contractive. Only the tangential part is used (projected out
     along ``normals``), the normal part being the planes' job.
 
-    centroids: (3, N); normals: (3, N) unit or zero; edges: (E, 2) vertex pairs.
-    Returns (3, N).
+    centroids, normals (unit or zero), neighbour_means: (3, f), the last the mean
+    centroid of each face's neighbours (the faces of the vertex's edge neighbours).
     """
-    n = centroids.shape[1]
-    a, b = edges[:, 0], edges[:, 1]
-    degree = np.bincount(edges.ravel(), minlength=n).astype(np.float64)
-    neighbour_sum = np.stack([np.bincount(a, weights=x[b], minlength=n)
-                              + np.bincount(b, weights=x[a], minlength=n) for x in centroids])
-    with np.errstate(invalid="ignore", divide="ignore"):
-        laplacian = np.where(degree > 0, centroids - neighbour_sum / degree, 0.0)
-    tangential = laplacian - (laplacian * normals).sum(axis=0) * normals
-    return sharpen * tangential
+    laplacian = centroids - neighbour_means
+    return sharpen * (laplacian - (laplacian * normals).sum(axis=0) * normals)

@@ -43,7 +43,7 @@ class ConvertOptions:
 
     def execute(self, context):
         sources = [o for o in context.selected_objects if o.type == "MESH"]
-        depsgraph = context.evaluated_depsgraph_get()
+        depsgraph = context.evaluated_depsgraph_get() if self.use_evaluated else None  # evaluating costs
         convert = CONVERTERS[self.direction]
         results = []
         try:

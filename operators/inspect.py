@@ -1,7 +1,6 @@
 """What the sidebar shows: cached mesh statistics and the round-trip check."""
 
 import bpy
-import numpy as np
 from bpy.props import FloatProperty, IntProperty, StringProperty
 
 from ..core import MeshError, mesh_statistics

@@ -35,7 +35,7 @@ def torus_grid(nu, nv, R=1.0, r=0.35, closed_v=True):
     i0 = idx
     i1 = np.roll(idx, -1, axis=0)
     if closed_v:
-        j0, j1 = i0, np.roll(i0, -1, axis=1)
+        j1 = np.roll(i0, -1, axis=1)
         k1 = np.roll(i1, -1, axis=1)
         a, b, c, d = i0, i1, k1, j1
     else:

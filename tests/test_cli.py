@@ -95,7 +95,8 @@ def test_json_outputs(files):
     out = run_cli("compare", files / "ball.ply", files / "ball.ply", "--json", files / "same.json")
     same = json.load(open(files / "same.json"))                 # icosphere(2): 162 vertices, 320 faces
     assert out.returncode == 0 and same["max"] < 1e-6 and same["sampling"] == "metro"
-    assert abs(same["samples"] - (10 * 320 - 162)) <= 1   # Metro's budget, 10 per face, less the vertices it counts twice
+    # Metro's budget, 10 per face, less the vertices it counts twice
+    assert abs(same["samples"] - (10 * 320 - 162)) <= 1
     out = run_cli("compare", files / "ball.ply", files / "ball.ply", "--sampling", "area", "--json", "-")
     area = json.loads(out.stdout)
     assert out.returncode == 0 and area["sampling"] == "area" and area["samples"] > 100_000

@@ -5,6 +5,7 @@ import pytest
 
 from simplex_dual.core import (CENTER_OF_MASS, DualTopology, MeshError, simplex_points, to_simplex,
                                to_triangles, triangulation_points)
+from simplex_dual.core.dual import face_groups, neighbour_means, triangle_sums
 from meshes import icosphere, open_cap, torus_grid, two_components
 
 
@@ -89,8 +90,20 @@ def test_both_constructors_describe_the_same_dual_pair(mesh):
     for field in ("triangles", "face_corner_verts", "face_offsets", "triangle_vertex", "neighbours",
                   "boundary_edges", "midpoint_vertex", "boundary_vertices", "corner_vertex"):
         np.testing.assert_array_equal(getattr(a, field), getattr(b, field), err_msg=field)
-    np.testing.assert_array_equal(np.unique(a.edges, axis=0), np.unique(b.edges, axis=0))
-    assert len(np.unique(a.edges, axis=0)) == len(a.edges)  # each edge once
+
+
+@pytest.mark.parametrize("mesh", [icosphere(2), open_cap(), two_components()], ids=["sphere", "cap", "two"])
+def test_neighbour_means_from_triangle_sums_equal_the_umbrella_over_edges(mesh):
+    V, F = mesh
+    topology = DualTopology.from_triangles(F)
+    values = np.random.default_rng(3).standard_normal((3, len(V)))
+    edges = np.unique(np.sort(F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1), axis=0)
+    degree = np.bincount(edges.ravel(), minlength=len(V))
+    umbrella = np.stack([(np.bincount(edges[:, 0], x[edges[:, 1]], len(V)) +
+                          np.bincount(edges[:, 1], x[edges[:, 0]], len(V))) / degree for x in values])
+    sums = triangle_sums(values, topology)
+    for faces, corners in face_groups(topology, topology.interior_vertices):
+        np.testing.assert_allclose(neighbour_means(values, sums, faces, corners), umbrella[:, faces], atol=1e-12)
 
 
 def test_euler_relation_eq_1_on_closed_meshes():
