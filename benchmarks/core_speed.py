@@ -44,7 +44,7 @@ def main(quick=False):
     rows = []
     for level in levels:
         V, F = icosphere(level)
-        repeats = 3 if level == 8 else 7
+        repeats = 3 if level == 8 else 9
         sm = to_simplex(V, F)
         simplex_s = median_time(lambda: to_simplex(V, F), repeats)
         triangles_s = median_time(

@@ -54,17 +54,21 @@ def vertex_normals(Vt, F, n_vertices):
     Vt: (3, n) vertex positions; F: (m, 3) triangles.
     Returns (normals (3, n) unit or zero, incident_area (n,)): zero-area triangles add nothing.
     """
-    corners = np.ascontiguousarray(F.T)                  # (3, m): one bincount per component
-    p0, p1, p2 = (gather(Vt, corners[k]) for k in range(3))
-    e0, e1, e2 = p1 - p0, p2 - p1, p0 - p2                # the edge leaving each corner
-    face_cross = cross(e2, e0)                            # (p1 - p0) x (p2 - p0)
-    double_area = norm(face_cross)
-    face_normal = face_cross / np.where(double_area > 0, double_area, np.inf)
-    # At every corner |e_out x e_in| is twice the triangle's area: one norm serves all three.
-    angle = np.stack([np.arctan2(double_area, -dot(leaving, entering))
-                      for leaving, entering in ((e0, e2), (e1, e0), (e2, e1))])     # (3 corners, m)
-    flat = corners.ravel()
-    normals = np.stack([np.bincount(flat, weights=(face_normal[c] * angle).ravel(), minlength=n_vertices)
-                        for c in range(3)])
+    corners = np.ascontiguousarray(F.T)                   # (3 corners, m)
+    m = corners.shape[1]
+    weighted = np.empty((3, 3, m))                         # (component, corner, triangle): normal * angle
+    double_area = np.empty(m)
+    for block in chunks(m):                                # per-triangle work in cache-sized blocks
+        p0, p1, p2 = np.take(Vt, corners[:, block], axis=1).transpose(1, 0, 2)
+        e0, e1, e2 = p1 - p0, p2 - p1, p0 - p2             # the edge leaving each corner
+        face_cross = cross(e2, e0)                         # (p1 - p0) x (p2 - p0)
+        area = norm(face_cross)
+        double_area[block] = area
+        face_normal = face_cross / np.where(area > 0, area, np.inf)
+        # At every corner |e_out x e_in| is twice the triangle's area: one norm serves all three.
+        for k, (leaving, entering) in enumerate(((e0, e2), (e1, e0), (e2, e1))):
+            np.multiply(face_normal, np.arctan2(area, -dot(leaving, entering)), out=weighted[:, k, block])
+    flat = corners.ravel()                                 # one bincount per component over all corners
+    normals = np.stack([np.bincount(flat, weights=weighted[c].ravel(), minlength=n_vertices) for c in range(3)])
     incident_area = np.bincount(flat, weights=np.tile(double_area, 3), minlength=n_vertices)
     return normalize(normals), 0.5 * incident_area

@@ -76,14 +76,14 @@ def corner_cycles(face_offsets):
     """(face_of_corner, next_corner, prev_corner), each (k,) int64, of polygon faces."""
     sizes = np.diff(face_offsets)
     k = int(face_offsets[-1])
-    corner = np.arange(k, dtype=np.int64)
     if sizes.size and (sizes == 3).all():
-        m = sizes.size
-        return (np.repeat(np.arange(m, dtype=np.int64), 3),
-                corner + np.tile(np.array([1, 1, -2], dtype=np.int64), m),
-                corner + np.tile(np.array([2, -1, -1], dtype=np.int64), m))
+        next_corner = np.arange(1, k + 1, dtype=np.int64)
+        next_corner[2::3] -= 3
+        prev_corner = np.arange(-1, k - 1, dtype=np.int64)
+        prev_corner[0::3] += 3
+        return np.repeat(np.arange(sizes.size, dtype=np.int64), 3), next_corner, prev_corner
     face_of_corner = np.repeat(np.arange(sizes.size, dtype=np.int64), sizes)
-    next_corner, prev_corner = corner + 1, corner - 1
+    next_corner, prev_corner = np.arange(1, k + 1, dtype=np.int64), np.arange(-1, k - 1, dtype=np.int64)
     next_corner[face_offsets[1:] - 1] = face_offsets[:-1]   # the last corner wraps to the first
     prev_corner[face_offsets[:-1]] = face_offsets[1:] - 1
     return face_of_corner, next_corner, prev_corner
@@ -121,11 +121,13 @@ def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True,
     key |= src > dst
     corner_bits = max(int(k - 1).bit_length(), 1)
     if (2 * int(n_vertices) ** 2).bit_length() + corner_bits <= 63:
-        packed = key << corner_bits
+        packed = key
+        packed <<= corner_bits
         packed |= np.arange(k, dtype=np.int64)
         packed.sort()
         order = packed & ((1 << corner_bits) - 1)
-        sorted_key = packed >> corner_bits
+        sorted_key = packed
+        sorted_key >>= corner_bits
     else:
         order = np.argsort(key)
         sorted_key = key[order]
