@@ -90,7 +90,11 @@ def simplex_points(V, topology, method=TANGENT_PLANES, w=DEFAULT_W):
     normals, area = vertex_normals(Vt, topology.triangles, Vt.shape[1])
     for target, face in faces:
         if face.size:  # plane weights: the corners' incident areas (eq. 22)
-            P[:, target] = tangent_plane_points(Vt, normals, area, np.ascontiguousarray(face.T), w)
+            corners = np.ascontiguousarray(face.T)
+            if target[-1] - target[0] == target.size - 1:  # ascending ids in one run: solve in place
+                tangent_plane_points(Vt, normals, area, corners, w, out=P[:, target[0]:target[-1] + 1])
+            else:
+                P[:, target] = tangent_plane_points(Vt, normals, area, corners, w)
     return P.T
 
 
@@ -167,19 +171,15 @@ def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpe
     """
     check_method(method, w)
     Pt = np.ascontiguousarray(P.T)
-    V = np.empty((3, topology.n_vertices))
-    V[:, topology.boundary_vertices] = gather(Pt, topology.corner_vertex)
-    groups = face_groups(topology, topology.interior_vertices)
+    centroid = face_centroids(Pt, topology) if method == CENTER_OF_MASS or sharpen else None
+    V = centroid if method == CENTER_OF_MASS else np.empty((3, topology.n_vertices))
+    V[:, topology.boundary_vertices] = gather(Pt, topology.corner_vertex)  # borders stay where they are
     if method == CENTER_OF_MASS:
-        for faces, corners in groups:
-            V[:, faces] = gather(Pt, corners).mean(axis=1)
         return V.T
     normals, radii = simplex_normals_and_radii(Pt, topology)
     weights = radii ** 2                                                            # eq. 23
-    if sharpen:
-        centroid = face_centroids(Pt, topology)
-        sums = triangle_sums(centroid, topology)
-    for faces, corners in groups:
+    sums = triangle_sums(centroid, topology) if sharpen else None
+    for faces, corners in face_groups(topology, topology.interior_vertices):
         means = neighbour_means(centroid, sums, faces, corners) if sharpen else None
         V[:, faces] = tangent_plane_points(Pt, normals, weights, corners, w, neighbour_means=means, sharpen=sharpen)
     return V.T
@@ -197,7 +197,8 @@ def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W, corner_e
     V = np.asarray(vertices, dtype=np.float64)
     topology = DualTopology.from_triangles(F, n_vertices=V.shape[0] if V.ndim == 2 else None,
                                            corner_edge=corner_edge)
-    V = check_points(V, int(F.max()) + 1, "vertices")[topology.source_vertex]
+    V = check_points(V, int(F.max()) + 1, "vertices")
+    V = V[topology.source_vertex] if topology.dropped_vertices else V
     P = simplex_points(V, topology, method, w)
     lead = np.full(topology.n_simplex_vertices, -1, dtype=np.int64)
     lead[topology.triangle_vertex] = topology.lead_face

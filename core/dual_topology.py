@@ -106,13 +106,14 @@ class DualTopology:
 
         used = rings.valence > 0
         source_vertex = np.flatnonzero(used)
-        compact = np.cumsum(used) - 1
-        cv = corner_verts if source_vertex.size == n else compact[corner_verts]
-        valence = rings.valence[used]
-        is_boundary = rings.is_boundary[used]
-        ring = rings.ring  # grouped by vertex; loose vertices own no slots
-        ring_offsets = np.concatenate([[0], np.cumsum(valence)])
         N = source_vertex.size
+        ring = rings.ring  # grouped by vertex; loose vertices own no slots
+        if N == n:
+            cv, valence, is_boundary, ring_offsets = corner_verts, rings.valence, rings.is_boundary, rings.offsets
+        else:  # renumber without the loose vertices
+            cv = (np.cumsum(used) - 1)[corner_verts]
+            valence, is_boundary = rings.valence[used], rings.is_boundary[used]
+            ring_offsets = np.concatenate([[0], np.cumsum(valence)])
 
         boundary_corners = np.flatnonzero(he.twin < 0)
         B = boundary_corners.size
@@ -121,43 +122,42 @@ class DualTopology:
         closed = B == 0  # a manifold has as many boundary edges as boundary vertices
         midpoint_vertex = m + np.arange(B, dtype=np.int64)
         corner_vertex = m + B + np.arange(C, dtype=np.int64)
-        midpoint_of_corner = np.full(3 * m, -1, dtype=np.int64)
-        midpoint_of_corner[boundary_corners] = midpoint_vertex
-        corner_of_vertex = np.full(N, -1, dtype=np.int64)
-        corner_of_vertex[boundary_vertices] = corner_vertex
-
-        # Faces: a closed ring as is; a boundary ring framed by corner and midpoints.
-        if closed:  # every face is just its ring of triangles
+        S = m + B + C
+        if closed:  # every face is just its ring of triangles, every neighbour a triangle
             face_offsets, faces = ring_offsets, ring // 3
-        else:
+            neighbours = (he.twin // 3).reshape(m, 3)
+            boundary_edges = np.empty((0, 2), dtype=np.int64)
+        else:  # a boundary ring is framed by its corner and two midpoints
+            midpoint_of_corner = np.full(3 * m, -1, dtype=np.int64)
+            midpoint_of_corner[boundary_corners] = midpoint_vertex
+            corner_of_vertex = np.full(N, -1, dtype=np.int64)
+            corner_of_vertex[boundary_vertices] = corner_vertex
             face_offsets = np.concatenate([[0], np.cumsum(valence + 3 * is_boundary)])
             faces = np.empty(face_offsets[-1], dtype=np.int64)
             vertex_of_slot = np.repeat(np.arange(N, dtype=np.int64), valence)
             slot_in_ring = np.arange(ring.size, dtype=np.int64) - ring_offsets[vertex_of_slot]
             shift = np.where(is_boundary, 2, 0)
             faces[face_offsets[vertex_of_slot] + shift[vertex_of_slot] + slot_in_ring] = ring // 3
-        bstart = face_offsets[boundary_vertices]
-        first_corner = ring[ring_offsets[boundary_vertices]]
-        last_corner = ring[ring_offsets[boundary_vertices + 1] - 1]
-        faces[bstart] = corner_vertex
-        faces[bstart + 1] = midpoint_of_corner[first_corner]
-        faces[face_offsets[boundary_vertices + 1] - 1] = midpoint_of_corner[he.prev_corner[last_corner]]
+            bstart = face_offsets[boundary_vertices]
+            first_corner = ring[ring_offsets[boundary_vertices]]
+            last_corner = ring[ring_offsets[boundary_vertices + 1] - 1]
+            faces[bstart] = corner_vertex
+            faces[bstart + 1] = midpoint_of_corner[first_corner]
+            faces[face_offsets[boundary_vertices + 1] - 1] = midpoint_of_corner[he.prev_corner[last_corner]]
 
-        S = m + B + C
-        neighbours = np.full((S, 3), -1, dtype=np.int64)
-        across = he.twin // 3 if closed else np.where(he.twin >= 0, he.twin // 3, midpoint_of_corner)
-        neighbours[:m] = across.reshape(m, 3)
-        bt = boundary_corners // 3
-        neighbours[m:m + B, 0] = bt
-        neighbours[m:m + B, 1] = corner_of_vertex[cv[boundary_corners]]
-        neighbours[m:m + B, 2] = corner_of_vertex[cv[he.next_corner[boundary_corners]]]
+            neighbours = np.full((S, 3), -1, dtype=np.int64)
+            neighbours[:m] = np.where(he.twin >= 0, he.twin // 3, midpoint_of_corner).reshape(m, 3)
+            neighbours[m:m + B, 0] = boundary_corners // 3
+            neighbours[m:m + B, 1] = corner_of_vertex[cv[boundary_corners]]
+            neighbours[m:m + B, 2] = corner_of_vertex[cv[he.next_corner[boundary_corners]]]
+            boundary_edges = np.stack([cv[boundary_corners], cv[he.next_corner[boundary_corners]]], 1)
 
         return cls(
             triangles=cv.reshape(m, 3),
             face_corner_verts=faces,
             face_offsets=face_offsets,
             triangle_vertex=np.arange(m, dtype=np.int64),
-            boundary_edges=np.stack([cv[boundary_corners], cv[he.next_corner[boundary_corners]]], 1),
+            boundary_edges=boundary_edges,
             midpoint_vertex=midpoint_vertex,
             boundary_vertices=boundary_vertices,
             corner_vertex=corner_vertex,

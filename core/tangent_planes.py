@@ -41,7 +41,8 @@ KAPPA_MAX = 2.0
 
 
 def tangent_plane_points(positions, normals, weights, corners, w=DEFAULT_W,
-                         kappa_range=(KAPPA_MIN, KAPPA_MAX), neighbour_means=None, sharpen=DEFAULT_SHARPEN):
+                         kappa_range=(KAPPA_MIN, KAPPA_MAX), neighbour_means=None, sharpen=DEFAULT_SHARPEN,
+                         out=None):
     """Dual vertices (3, f) of f faces with L corners each; see :func:`solve_faces`.
 
     positions, normals: (3, n) per vertex of the faces' mesh (normals unit or zero);
@@ -50,10 +51,11 @@ def tangent_plane_points(positions, normals, weights, corners, w=DEFAULT_W,
     face's neighbours' mean centroid; with it the point term's center moves by
     :func:`tangential_sharpening` (factor ``sharpen``), the face normal being the
     alpha-weighted mean of its corner normals.
-    Corners are gathered block by block, so no (3, L, f) array is ever built.
+    Corners are gathered block by block, so no (3, L, f) array is ever built; the result
+    goes into ``out`` (3, f) when given.
     """
     f = corners.shape[1]
-    out = np.empty((3, f))
+    out = np.empty((3, f)) if out is None else out
     for block in chunks(f):
         idx = corners[:, block]
         points, corner_normals = np.take(positions, idx, axis=1), np.take(normals, idx, axis=1)

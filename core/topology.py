@@ -112,6 +112,8 @@ def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True,
     src = corner_verts
     dst = corner_verts[next_corner]
     if corner_edge is not None:
+        if with_edges:
+            raise ValueError("with_edges builds the edges itself; do not pass corner_edge with it")
         twin = twins_from_corner_edges(src, dst, np.asarray(corner_edge, dtype=np.int64), require_manifold)
         return HalfEdges(face_of_corner, next_corner, prev_corner, twin)
     key = np.minimum(src, dst)                                 # built in place: (lo * n + hi) << 1 | a > b
@@ -149,9 +151,12 @@ def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True,
     pairs = same_edge & ~same_direction
     if triple.size:
         pairs &= ~crowded[:-1] & ~crowded[1:]
-    i = np.flatnonzero(pairs)
     twin = np.full(k, -1, dtype=np.int64)
-    a, b = order[i], order[i + 1]
+    if k % 2 == 0 and pairs[0::2].all():  # closed and manifold: sorted positions pair up 0-1, 2-3, …
+        a, b = order[0::2], order[1::2]
+    else:
+        i = np.flatnonzero(pairs)
+        a, b = order[i], order[i + 1]
     twin[a] = b
     twin[b] = a
     if not with_edges:
