@@ -133,10 +133,10 @@ def face_groups(topology, faces):
             for L in np.unique(sizes)]
 
 
-def face_centroids(Pt, topology):
-    """(3, N) the centroid of every simplex face's vertices Pt (3, S)."""
+def face_centroids(Pt, topology, groups=None):
+    """(3, N) the centroid of every simplex face's vertices Pt (3, S); groups: face_groups of all faces."""
     centroid = np.empty((3, topology.n_vertices))
-    for faces, corners in face_groups(topology, np.arange(topology.n_vertices)):
+    for faces, corners in groups or face_groups(topology, np.arange(topology.n_vertices)):
         for block in chunks(faces.size):
             centroid[:, faces[block]] = np.take(Pt, corners[:, block], axis=1).mean(axis=1)
     return centroid
@@ -144,8 +144,12 @@ def face_centroids(Pt, topology):
 
 def triangle_sums(values, topology):
     """(3, S): at each triangle's simplex vertex the sum of ``values`` (3, N) over its 3 vertices, else 0."""
+    corners = np.ascontiguousarray(topology.triangles.T)
+    total = gather(values, corners[0]) + gather(values, corners[1]) + gather(values, corners[2])
+    if topology.n_triangles == topology.n_simplex_vertices:  # no helpers: simplex vertex i is triangle i
+        return total
     sums = np.zeros((3, topology.n_simplex_vertices))
-    sums[:, topology.triangle_vertex] = sum(gather(values, topology.triangles[:, k]) for k in range(3))
+    sums[:, topology.triangle_vertex] = total
     return sums
 
 
@@ -171,7 +175,10 @@ def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpe
     """
     check_method(method, w)
     Pt = np.ascontiguousarray(P.T)
-    centroid = face_centroids(Pt, topology) if method == CENTER_OF_MASS or sharpen else None
+    interior = topology.interior_vertices
+    groups = face_groups(topology, interior)
+    every_face = groups if interior.size == topology.n_vertices else None
+    centroid = face_centroids(Pt, topology, every_face) if method == CENTER_OF_MASS or sharpen else None
     V = centroid if method == CENTER_OF_MASS else np.empty((3, topology.n_vertices))
     V[:, topology.boundary_vertices] = gather(Pt, topology.corner_vertex)  # borders stay where they are
     if method == CENTER_OF_MASS:
@@ -179,7 +186,7 @@ def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpe
     normals, radii = simplex_normals_and_radii(Pt, topology)
     weights = radii ** 2                                                            # eq. 23
     sums = triangle_sums(centroid, topology) if sharpen else None
-    for faces, corners in face_groups(topology, topology.interior_vertices):
+    for faces, corners in groups:
         means = neighbour_means(centroid, sums, faces, corners) if sharpen else None
         V[:, faces] = tangent_plane_points(Pt, normals, weights, corners, w, neighbour_means=means, sharpen=sharpen)
     return V.T
