@@ -30,6 +30,9 @@ value, [1/2, 2]; where |dq| vanishes we use the sphere value 1. This keeps the
 solve SPD, the output finite and |q - c| <= max |p_i - c| / KAPPA_MIN = 2 radii.
 """
 
+import functools
+import operator
+
 import numpy as np
 
 from .geometry import chunks, normalize
@@ -84,24 +87,25 @@ def solve_faces(points, normals, alpha, w, kappa_range, center_shift, out=None):
     """
     L = points.shape[1]
     dims, corners = range(3), range(L)
-    c = [sum(points[k, i] for i in corners) / L for k in dims]
+    c = [total(points[k, i] for i in corners) * (1.0 / L) for k in dims]
     d = [[points[k, i] - c[k] for i in corners] for k in dims]                  # p_i - c
     n = normals
     o = [d[0][i] * n[0, i] + d[1][i] * n[1, i] + d[2][i] * n[2, i] for i in corners]
     wL = w * 3.0 / L
-    dq = [wL * sum(o[i] * n[k, i] for i in corners) for k in dims]              # eq. 15: q_bar - c
-    weighted_residual = [alpha[i] * (dq[0] * n[0, i] + dq[1] * n[1, i] + dq[2] * n[2, i] - o[i])
-                         for i in corners]                                      # alpha_i A_i . q_bar
-    T = [sum(weighted_residual[i] * n[k, i] for i in corners) for k in dims]    # eq. 20
+    dq = [wL * total(o[i] * n[k, i] for i in corners) for k in dims]            # eq. 15: q_bar - c
+    along = [dq[0] * n[0, i] + dq[1] * n[1, i] + dq[2] * n[2, i] for i in corners]
+    weighted_residual = [alpha[i] * (along[i] - o[i]) for i in corners]         # alpha_i A_i . q_bar
+    # T . dq with T of eq. 20 (sum of weighted residuals times normals) is sum_i residual_i (n_i . dq).
+    T_dq = total(weighted_residual[i] * along[i] for i in corners)
     dq2 = dq[0] * dq[0] + dq[1] * dq[1] + dq[2] * dq[2]
     with np.errstate(divide="ignore", invalid="ignore"):
-        kappa = -(T[0] * dq[0] + T[1] * dq[1] + T[2] * dq[2]) / dq2             # L * eq. 19
+        kappa = -T_dq / dq2                                                     # L * eq. 19
     kappa = np.clip(np.where(dq2 > 0, kappa, 1.0), *kappa_range)
     an = [[alpha[i] * n[k, i] for i in corners] for k in dims]
-    g = [sum(an[k][i] * o[i] for i in corners) for k in dims]
+    g = [total(an[k][i] * o[i] for i in corners) for k in dims]
     if center_shift is not None:
         g = [g[k] + kappa * center_shift[k] for k in dims]
-    M = [sum(an[a][i] * n[b, i] for i in corners) for a, b in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))]
+    M = [total(an[a][i] * n[b, i] for i in corners) for a, b in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))]
     M[0] += kappa
     M[3] += kappa
     M[5] += kappa
@@ -110,6 +114,11 @@ def solve_faces(points, normals, alpha, w, kappa_range, center_shift, out=None):
     for k in dims:
         np.add(c[k], x[k], out=out[k])
     return out
+
+
+def total(terms):
+    """The sum of arrays without the extra pass of ``sum`` (which starts from 0)."""
+    return functools.reduce(operator.add, terms)
 
 
 def solve_spd3(M, g):
@@ -133,9 +142,9 @@ def solve_spd3(M, g):
 
 def normalized_weights(raw):
     """(L, f) non-negative weights -> columns summing to 1 (uniform where a column sums to 0)."""
-    total = raw.sum(axis=0)
+    column_sum = raw.sum(axis=0)
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(total > 0, raw / total, 1.0 / raw.shape[0])
+        return np.where(column_sum > 0, raw / column_sum, 1.0 / raw.shape[0])
 
 
 def tangential_sharpening(centroids, normals, neighbour_means, sharpen=DEFAULT_SHARPEN):
