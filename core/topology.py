@@ -177,9 +177,9 @@ def twins_from_corner_edges(src, dst, corner_edge, require_manifold=True):
     One scatter leaves one corner per edge; every other corner pairs with it, and the
     pair counts when the edge has exactly two corners. Refusals as :func:`half_edges`.
     """
-    k = corner_edge.size
-    if k and corner_edge.min() < 0:
-        raise MeshError("malformed", "negative corner edge indices", (), "EDGE")
+    k = src.size
+    if corner_edge.shape != (k,) or (k and corner_edge.min() < 0):
+        raise MeshError("malformed", f"expected {k} non-negative corner edge indices", (), "EDGE")
     n_edges = int(corner_edge.max()) + 1 if k else 0
     corners_per_edge = np.bincount(corner_edge, minlength=n_edges)
     corner = np.arange(k, dtype=np.int64)

@@ -72,3 +72,5 @@ def test_corner_edges_that_contradict_the_corners_are_refused():
     wrong = corner_edges(cv, offsets, len(V))
     wrong[[0, 1]] = wrong[[1, 0]]  # two corners of one triangle swap edges
     assert refusal(F, len(V), corner_edge=wrong).kind == "malformed"
+    assert refusal(F, len(V), corner_edge=wrong[:-1]).kind == "malformed"
+    assert refusal(F, len(V), corner_edge=wrong - wrong.max() - 1).kind == "malformed"
