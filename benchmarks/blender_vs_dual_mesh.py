@@ -1,7 +1,7 @@
 """The operators end to end against Blender's Geometry Nodes Dual Mesh node (C++, center of mass).
 
 One process, the installed extension zip (dist/), a 327,680-triangle icosphere
-(Blender's primitive, subdivisions 8). Medians of 5 runs; the ratio is ours / node.
+(Blender's primitive, subdivisions 8). Medians of 7 runs; the ratio is ours / node.
 
     make build && .venv/bin/python benchmarks/blender_vs_dual_mesh.py
 """
@@ -17,7 +17,7 @@ os.environ.setdefault("BLENDER_USER_RESOURCES", tempfile.mkdtemp(prefix="simplex
 import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 
-REPEATS = 5
+REPEATS = 7
 
 
 def dual_mesh_node_group():
