@@ -2,11 +2,14 @@
 
 One process, the installed extension zip (dist/), a 327,680-triangle icosphere
 (Blender's primitive, subdivisions 8). Medians of 7 runs; the ratio is ours / node.
+The last line times the installed core alone on the same arrays: the floor under the
+operators, whatever the Blender side costs.
 
     make build && .venv/bin/python benchmarks/blender_vs_dual_mesh.py
 """
 
 import glob
+import importlib
 import os
 import sys
 import tempfile
@@ -63,6 +66,29 @@ def operator_seconds(obj, operator):
     return float(np.median(times)), result
 
 
+def median_seconds(call):
+    times = []
+    for _ in range(REPEATS):
+        start = time.perf_counter()
+        call()
+        times.append(time.perf_counter() - start)
+    return float(np.median(times))
+
+
+def core_seconds(sphere, simplex):
+    """Median times of the installed extension's core alone on the two meshes' arrays (no Blender I/O,
+    no attributes): the floor under the operators' times."""
+    extension = importlib.import_module("bl_ext.user_default.simplex_dual")
+    core, mesh_data = extension.core, extension.operators.mesh_data
+    triangles = mesh_data.mesh_polygons(sphere.data)[0].reshape(-1, 3)
+    to_simplex = (mesh_data.mesh_points(sphere.data), triangles)
+    to_triangles = (mesh_data.mesh_points(simplex.data), *mesh_data.mesh_polygons(simplex.data),
+                    mesh_data.get_attribute(simplex.data, "simplex_lead_face").astype(np.int64))
+    return (median_seconds(lambda: core.to_simplex(*to_simplex, corner_edge=mesh_data.mesh_corner_edges(sphere.data))),
+            median_seconds(lambda: core.to_triangles(*to_triangles,
+                                                     corner_edge=mesh_data.mesh_corner_edges(simplex.data))))
+
+
 def main():
     (zip_path,) = glob.glob(os.path.join(os.path.dirname(__file__), "..", "dist", "simplex_dual-*.zip"))
     bpy.ops.extensions.package_install_files(filepath=zip_path, repo="user_default", enable_on_install=True)
@@ -79,6 +105,9 @@ def main():
     ours_sm, _ = operator_seconds(simplex, bpy.ops.object.to_triangulation)
     print(f"simplex -> triangulation: Dual Mesh node {node_sm:.3f} s, object.to_triangulation (tangent planes) "
           f"{ours_sm:.3f} s, ratio {ours_sm / node_sm:.2f}")
+    core_tm, core_sm = core_seconds(sphere, simplex)
+    print(f"the core alone (no Blender I/O, no attributes): to_simplex {core_tm:.3f} s = {core_tm / node_tm:.2f} x "
+          f"the node, to_triangles {core_sm:.3f} s = {core_sm / node_sm:.2f} x the node")
     return {"to_simplex_ratio": ours_tm / node_tm, "to_triangulation_ratio": ours_sm / node_sm,
             "node_to_simplex_s": node_tm, "ours_to_simplex_s": ours_tm,
             "node_to_triangulation_s": node_sm, "ours_to_triangulation_s": ours_sm}
