@@ -71,9 +71,8 @@ def metro_samples(V, F, n_samples, seed=0):
     index), then to points evenly spaced inside every edge (per unit length, the square
     root of the per-area density of what is left), then to the faces (per-area density
     of the rest, less the vertex count once more, as Metro computes it); counts carry
-    their remainders from one element to the next. Face
-    points are uniform random (Metro's Monte Carlo mode; its default mode puts the
-    same number on a grid).
+    their remainders from one element to the next. Face points are uniform random
+    (Metro's Monte Carlo mode; its default mode puts the same number on a grid).
     """
     rng = np.random.default_rng(seed)
     vertices = np.flatnonzero(np.bincount(F.ravel(), minlength=V.shape[0]))
