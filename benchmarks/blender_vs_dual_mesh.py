@@ -13,12 +13,13 @@ import importlib
 import os
 import sys
 import tempfile
-import time
 
 os.environ.setdefault("BLENDER_USER_RESOURCES", tempfile.mkdtemp(prefix="simplex_dual_bench_"))
 
 import bpy  # noqa: E402
 import numpy as np  # noqa: E402
+
+from timing import median_seconds  # noqa: E402
 
 REPEATS = 7
 
@@ -38,41 +39,29 @@ def node_seconds(obj, tree):
     """Median time for the depsgraph to evaluate the Dual Mesh modifier on ``obj``."""
     modifier = obj.modifiers.new("Dual", "NODES")
     modifier.node_group = tree
-    times = []
-    for _ in range(REPEATS):
-        obj.data.update()
-        start = time.perf_counter()
-        evaluated = obj.evaluated_get(bpy.context.evaluated_depsgraph_get())
-        len(evaluated.data.polygons)
-        times.append(time.perf_counter() - start)
+    seconds = median_seconds(lambda: len(obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).data.polygons),
+                             REPEATS, setup=obj.data.update)
     obj.modifiers.remove(modifier)
-    return float(np.median(times))
+    return seconds
 
 
 def operator_seconds(obj, operator):
     """Median time of ``operator`` on ``obj`` alone; returns (seconds, last result object)."""
-    times, result = [], None
-    for run in range(REPEATS):
-        if result is not None:
-            bpy.data.objects.remove(result)
+    results = []
+
+    def setup():
+        while results:
+            bpy.data.objects.remove(results.pop())
         for other in bpy.context.selected_objects:
             other.select_set(False)
         obj.select_set(True)
         bpy.context.view_layer.objects.active = obj
-        start = time.perf_counter()
+
+    def call():
         operator(use_evaluated=False)
-        times.append(time.perf_counter() - start)
-        result = bpy.context.active_object
-    return float(np.median(times)), result
+        results.append(bpy.context.active_object)
 
-
-def median_seconds(call):
-    times = []
-    for _ in range(REPEATS):
-        start = time.perf_counter()
-        call()
-        times.append(time.perf_counter() - start)
-    return float(np.median(times))
+    return median_seconds(call, REPEATS, setup=setup), results[-1]
 
 
 def core_seconds(sphere, simplex):
@@ -84,9 +73,10 @@ def core_seconds(sphere, simplex):
     to_simplex = (mesh_data.mesh_points(sphere.data), triangles)
     to_triangles = (mesh_data.mesh_points(simplex.data), *mesh_data.mesh_polygons(simplex.data),
                     mesh_data.get_attribute(simplex.data, "simplex_lead_face").astype(np.int64))
-    return (median_seconds(lambda: core.to_simplex(*to_simplex, corner_edge=mesh_data.mesh_corner_edges(sphere.data))),
-            median_seconds(lambda: core.to_triangles(*to_triangles,
-                                                     corner_edge=mesh_data.mesh_corner_edges(simplex.data))))
+    sphere_edges, simplex_edges = (lambda: mesh_data.mesh_corner_edges(sphere.data),
+                                   lambda: mesh_data.mesh_corner_edges(simplex.data))
+    return (median_seconds(lambda: core.to_simplex(*to_simplex, corner_edge=sphere_edges()), REPEATS),
+            median_seconds(lambda: core.to_triangles(*to_triangles, corner_edge=simplex_edges()), REPEATS))
 
 
 def main():

@@ -9,26 +9,15 @@ Pure numpy, no Blender. Times are medians over repeats in this one process; the 
 import json
 import os
 import sys
-import time
 import tracemalloc
 
-import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 
 from meshes import icosphere  # noqa: E402
 
 from simplex_dual.core import to_simplex, to_triangles  # noqa: E402
-
-
-def median_time(call, repeats):
-    call()  # warm-up: first touches of fresh memory are page faults, not algorithm
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        call()
-        times.append(time.perf_counter() - start)
-    return float(np.median(times))
+from timing import median_seconds  # noqa: E402
 
 
 def peak_mib(call):
@@ -46,9 +35,9 @@ def main(quick=False):
         V, F = icosphere(level)
         repeats = 3 if level == 8 else 9
         sm = to_simplex(V, F)
-        simplex_s = median_time(lambda: to_simplex(V, F), repeats)
-        triangles_s = median_time(
-            lambda: to_triangles(sm.points, sm.corner_verts, sm.face_offsets, sm.lead_face), repeats)
+        simplex_s = median_seconds(lambda: to_simplex(V, F), repeats, warm_up=True)
+        triangles_s = median_seconds(
+            lambda: to_triangles(sm.points, sm.corner_verts, sm.face_offsets, sm.lead_face), repeats, warm_up=True)
         rows.append({"triangles": int(len(F)), "to_simplex_s": simplex_s, "to_triangles_s": triangles_s,
                      "to_simplex_ns_per_triangle": 1e9 * simplex_s / len(F),
                      "to_triangles_ns_per_triangle": 1e9 * triangles_s / len(F),
