@@ -63,22 +63,20 @@ def tangent_plane_points(positions, normals, weights, corners, w=DEFAULT_W,
         idx = corners[:, block]
         points, corner_normals = np.take(positions, idx, axis=1), np.take(normals, idx, axis=1)
         alpha = normalized_weights(np.take(weights, idx))
-        shift = None
-        if neighbour_means is not None:
-            face_normal = normalize((alpha * corner_normals).sum(axis=1))
-            shift = tangential_sharpening(points.mean(axis=1), face_normal, neighbour_means[:, block], sharpen)
-        solve_faces(points, corner_normals, alpha, w, kappa_range, shift, out=out[:, block])
+        means = None if neighbour_means is None else neighbour_means[:, block]
+        solve_faces(points, corner_normals, alpha, w, kappa_range, means, sharpen, out=out[:, block])
     return out
 
 
-def solve_faces(points, normals, alpha, w, kappa_range, center_shift, out=None):
+def solve_faces(points, normals, alpha, w, kappa_range, neighbour_means=None, sharpen=DEFAULT_SHARPEN, out=None):
     """Dual vertices of f faces with L corners each (eq. 6 with beta from eq. 19).
 
     points, normals: (3, L, f) components first, faces last: corner positions and unit
         normals (a zero normal ignores that plane).
     alpha: (L, f) plane weights summing to 1 per face. w: the paper's w for triangles.
-    center_shift: optional (3, f) displacement of the point term's center from the
-        centroid (see :func:`tangential_sharpening`); the bound on |q - c| grows by it.
+    neighbour_means: optional (3, f); with it the point term's center moves from the
+        centroid by :func:`tangential_sharpening` (factor ``sharpen``, face normal the
+        alpha-weighted mean of the corner normals); the bound on |q - c| grows by that.
     Returns (3, f) float64, always finite, written into ``out`` when given.
 
     Written as a few hundred operations on contiguous (f,) rows (loops run over the 3
@@ -103,8 +101,10 @@ def solve_faces(points, normals, alpha, w, kappa_range, center_shift, out=None):
     kappa = np.clip(np.where(dq2 > 0, kappa, 1.0), *kappa_range)
     an = [[alpha[i] * n[k, i] for i in corners] for k in dims]
     g = [total(an[k][i] * o[i] for i in corners) for k in dims]
-    if center_shift is not None:
-        g = [g[k] + kappa * center_shift[k] for k in dims]
+    if neighbour_means is not None:
+        face_normal = normalize(np.stack([total(an[k]) for k in dims]))
+        shift = tangential_sharpening(np.stack(c), face_normal, neighbour_means, sharpen)
+        g = [g[k] + kappa * shift[k] for k in dims]
     M = [total(an[a][i] * n[b, i] for i in corners) for a, b in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))]
     M[0] += kappa
     M[3] += kappa
