@@ -12,7 +12,7 @@ def register():
     import bpy
 
     from . import operators, ui
-    from .operators import cli
+    from .batch import cli
 
     operators.register()
     ui.register()

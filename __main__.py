@@ -4,7 +4,7 @@ import sys
 
 import bpy  # noqa: F401  (the bpy module must be importable: pip install bpy)
 
-from .operators.cli import main
+from .batch.cli import main
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))

@@ -14,12 +14,11 @@ import tempfile
 import time
 
 os.environ.setdefault("BLENDER_USER_RESOURCES", tempfile.mkdtemp(prefix="simplex_dual_bench_"))
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 
-from meshes import icosphere, torus_grid, write_ply  # noqa: E402
+from simplex_dual.core.generators import icosphere, torus_grid, write_ply  # noqa: E402
 
-from simplex_dual.operators.cli import main as cli  # noqa: E402
-from simplex_dual.operators.cli import read_arrays  # noqa: E402
+from simplex_dual.batch.cli import main as cli  # noqa: E402
+from simplex_dual.batch.cli import read_arrays  # noqa: E402
 
 SHARED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shared", "data", "meshes")
 

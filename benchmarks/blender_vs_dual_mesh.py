@@ -68,7 +68,7 @@ def core_seconds(sphere, simplex):
     """Median times of the installed extension's core alone on the two meshes' arrays (no Blender I/O,
     no attributes): the floor under the operators' times."""
     extension = importlib.import_module("bl_ext.user_default.simplex_dual")
-    core, mesh_data = extension.core, extension.operators.mesh_data
+    core, mesh_data = extension.core, extension.blender.mesh_data
     triangles = mesh_data.mesh_polygons(sphere.data)[0].reshape(-1, 3)
     to_simplex = (mesh_data.mesh_points(sphere.data), triangles)
     to_triangles = (mesh_data.mesh_points(simplex.data), *mesh_data.mesh_polygons(simplex.data),

@@ -12,9 +12,8 @@ import sys
 import tracemalloc
 
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 
-from meshes import icosphere  # noqa: E402
+from simplex_dual.core.generators import icosphere  # noqa: E402
 
 from simplex_dual.core import to_simplex, to_triangles  # noqa: E402
 from timing import median_seconds  # noqa: E402

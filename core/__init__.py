@@ -4,7 +4,9 @@ Public API:
     to_simplex, to_triangles           the two conversions (paper sections 3 and 4)
     simplex_points, triangulation_points, DualTopology    geometry on a fixed topology
     simplex_geometry, rebuild_points   eqs. (2)-(5)
-    metro_samples, sample_surface, distance_summary, bounding_box_diagonal   surface distance
+    round_trip, round_trip_of_arrays, cycle_errors, surface_distance,
+    metro_samples, sample_surface, distance_summary, bounding_box_diagonal   the measurement protocol
+    generators                         icosphere, torus, open cap, several components (numpy meshes)
     mesh_statistics                    what a mesh is (kind, genus, boundary loops, …)
     colormap                           values -> linear RGBA (viridis-like or diverging)
     MeshError                          the one error type, with offending indices
@@ -17,6 +19,7 @@ from .dual_topology import DualTopology
 from .errors import MeshError
 from .mesh_stats import mesh_statistics
 from .simplex_geometry import metric_deviation, rebuild_points, simplex_geometry
-from .surface_distance import (AREA, METRO, SAMPLINGS, bounding_box_diagonal, distance_summary, metro_samples,
-                               sample_surface)
+from .measurement import (AREA, METRO, SAMPLINGS, bounding_box_diagonal, cycle_errors, distance_summary,
+                          metro_samples, round_trip, round_trip_of_arrays, sample_surface, surface_distance)
+from .topology import face_offsets_of_triangles
 from .tangent_planes import DEFAULT_SHARPEN, DEFAULT_W

@@ -1,6 +1,6 @@
-"""Perceptual colour maps for per-vertex values, as linear-light RGBA for Blender attributes.
+"""Perceptual color maps for per-vertex values, as linear-light RGBA for Blender attributes.
 
-Anchors are given in sRGB (as colour maps are designed) and interpolated there, then
+Anchors are given in sRGB (as color maps are designed) and interpolated there, then
 converted to linear light, which is what Blender's FLOAT_COLOR attributes store.
 """
 

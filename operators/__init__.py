@@ -1,20 +1,17 @@
-"""Blender operators: thin wrappers from context to arrays, core, and back to meshes."""
+"""Blender operators, classes only: thin wrappers from context to the Blender adapters and back."""
 
 import bpy
 
-from . import colour, convert, inspect, problems
+from . import color, convert, inspect, problems
 
-CLASSES = convert.CLASSES + problems.CLASSES + inspect.CLASSES + colour.CLASSES
+CLASSES = convert.CLASSES + problems.CLASSES + inspect.CLASSES + color.CLASSES
 
 
 def register():
     for cls in CLASSES:
         bpy.utils.register_class(cls)
-    inspect.register()
 
 
 def unregister():
-    inspect.unregister()
     for cls in reversed(CLASSES):
         bpy.utils.unregister_class(cls)
-    problems.forget_all()

@@ -1,38 +1,21 @@
 """Object-mode operators: triangulation <-> simplex mesh on every selected mesh object."""
 
 import bpy
-from bpy.props import BoolProperty, EnumProperty, FloatProperty
 
-from ..core import DEFAULT_W, MeshError
-from .conversion import CONVERTERS, TO_SIMPLEX, TO_TRIANGLES
-from .mesh_data import object_mesh
-from .problems import remember_problem
+from ..blender.conversion import CONVERTERS, TO_SIMPLEX, TO_TRIANGLES
+from ..blender.mesh_data import object_mesh
+from ..blender.problems import remember_problem
+from ..core import MeshError
+from .options import CORE_METHOD, ConversionOptions, draw_convert_options
 
-METHOD_ITEMS = [
-    ("TANGENT_PLANES", "Tangent Planes",
-     "Dual vertices near the tangent planes of the face's vertices (Galdames & Jaillet): keeps the shape"),
-    ("CENTER_OF_MASS", "Center of Mass",
-     "Dual vertices at the faces' centers of mass, like Blender's Dual Mesh node: shrinks the shape"),
-]
-CORE_METHOD = {"TANGENT_PLANES": "tangent_planes", "CENTER_OF_MASS": "center_of_mass"}
 RESULT_SUFFIX = {TO_SIMPLEX: "Simplex", TO_TRIANGLES: "Triangles"}
 
 
-class ConvertOptions:
-    """Properties and the shared execute of both conversion operators."""
+class ConvertOperator(ConversionOptions):
+    """The shared execute of both conversion operators (their options: :class:`ConversionOptions`)."""
 
     bl_options = {"REGISTER", "UNDO"}
     direction = None
-
-    method: EnumProperty(name="Method", items=METHOD_ITEMS, default="TANGENT_PLANES")
-    w: FloatProperty(
-        name="Smoothness w", default=DEFAULT_W, min=0.0, soft_max=1.0, precision=4,
-        description="Eq. (15) of the paper: how far the face center estimate follows the normals. "
-                    "1/6 is exact to second order on a sphere")
-    keep_original: BoolProperty(name="Keep Original", default=True,
-                                description="Add the result as a new object instead of replacing the source")
-    use_evaluated: BoolProperty(name="Apply Modifiers", default=True,
-                                description="Convert the evaluated mesh, with modifiers applied")
 
     @classmethod
     def poll(cls, context):
@@ -72,26 +55,6 @@ class ConvertOptions:
         return {"FINISHED"}
 
 
-def draw_convert_options(layout, owner):
-    """The four conversion options of an operator or of the panel's settings (same names)."""
-    layout.use_property_split = True
-    layout.prop(owner, "method")
-    row = layout.row()
-    row.enabled = owner.method == "TANGENT_PLANES"
-    row.prop(owner, "w")
-    layout.prop(owner, "keep_original")
-    layout.prop(owner, "use_evaluated")
-
-
-class ActiveMeshInObjectMode:
-    """Operator mixin: runs on the active mesh object, in Object Mode."""
-
-    @classmethod
-    def poll(cls, context):
-        obj = context.active_object
-        return obj is not None and obj.type == "MESH" and context.mode == "OBJECT"
-
-
 def place_result(context, source, mesh, options, direction):
     """Link the new mesh as an object beside ``source``; select it and make it active."""
     result = bpy.data.objects.new(mesh.name, mesh)
@@ -113,7 +76,7 @@ def place_result(context, source, mesh, options, direction):
     return result
 
 
-class OBJECT_OT_to_simplex_mesh(ConvertOptions, bpy.types.Operator):
+class OBJECT_OT_to_simplex_mesh(ConvertOperator, bpy.types.Operator):
     """Convert the selected triangle meshes into their dual simplex meshes"""
 
     bl_idname = "object.to_simplex_mesh"
@@ -121,7 +84,7 @@ class OBJECT_OT_to_simplex_mesh(ConvertOptions, bpy.types.Operator):
     direction = TO_SIMPLEX
 
 
-class OBJECT_OT_to_triangulation(ConvertOptions, bpy.types.Operator):
+class OBJECT_OT_to_triangulation(ConvertOperator, bpy.types.Operator):
     """Convert the selected simplex meshes into their dual triangulations"""
 
     bl_idname = "object.to_triangulation"

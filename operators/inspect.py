@@ -1,31 +1,14 @@
-"""What the sidebar shows: cached mesh statistics and the round-trip check."""
+"""Inspection operators: select non-manifold elements, the round-trip check."""
 
 import bpy
-from bpy.props import FloatProperty, IntProperty, StringProperty
 
-from ..core import MeshError, mesh_statistics
-from .convert import CORE_METHOD, ActiveMeshInObjectMode
-from .evaluation import round_trip_of_arrays, surface_distance
-from .mesh_data import mesh_points, mesh_polygons
-from .problems import remember_indices
+from ..blender.mesh_data import mesh_points, mesh_polygons
+from ..blender.nearest import surface_distance
+from ..blender.problems import remember_indices
+from ..blender.statistics import statistics_of
+from ..core import MeshError, round_trip_of_arrays
+from .options import CORE_METHOD, ActiveMeshInObjectMode
 
-_stats = {}  # object name -> statistics of its mesh, dropped when its geometry changes
-
-
-def statistics_of(obj):
-    """Cached :func:`core.mesh_statistics` of a mesh object in Object Mode."""
-    key = (obj.name, obj.data.name, len(obj.data.vertices), len(obj.data.polygons))
-    cached = _stats.get(obj.name)
-    if cached is None or cached[0] != key:
-        stats = mesh_statistics(len(obj.data.vertices), *mesh_polygons(obj.data))
-        _stats[obj.name] = cached = (key, stats)
-    return cached[1]
-
-
-def forget_changed(scene, depsgraph):
-    for update in depsgraph.updates:
-        if update.is_updated_geometry and isinstance(update.id, bpy.types.Object):
-            _stats.pop(update.id.original.name, None)
 
 
 class OBJECT_OT_simplex_dual_select_non_manifold(ActiveMeshInObjectMode, bpy.types.Operator):
@@ -75,21 +58,3 @@ class OBJECT_OT_simplex_dual_round_trip(ActiveMeshInObjectMode, bpy.types.Operat
 
 
 CLASSES = (OBJECT_OT_simplex_dual_select_non_manifold, OBJECT_OT_simplex_dual_round_trip)
-
-CHECK_PROPERTIES = {
-    "check_object": StringProperty(name="Checked Object"),
-    "check_max": FloatProperty(name="Max", precision=4, subtype="PERCENTAGE"),
-    "check_mean": FloatProperty(name="Mean", precision=4, subtype="PERCENTAGE"),
-    "check_rms": FloatProperty(name="RMS", precision=4, subtype="PERCENTAGE"),
-    "check_samples": IntProperty(name="Samples"),
-}
-
-
-def register():
-    bpy.app.handlers.depsgraph_update_post.append(forget_changed)
-
-
-def unregister():
-    if forget_changed in bpy.app.handlers.depsgraph_update_post:
-        bpy.app.handlers.depsgraph_update_post.remove(forget_changed)
-    _stats.clear()

@@ -1,6 +1,13 @@
 """Test set-up shared by every test module.
 
+Layers, one folder and one marker each: ``core`` (pure numpy, runs where ``bpy``
+cannot be imported: ``make test-core``), ``blender`` (the installed extension),
+``batch`` (the command line and the report), ``paper`` (the paper's claims on the
+real meshes of ../shared, skipped where absent).
+
 * ``simplex_dual`` is importable from the source tree (core tests need no Blender).
+* With ``SIMPLEX_DUAL_NO_BPY=1`` Blender's modules cannot be imported at all, which
+  proves that the core layer does not need them.
 * ``BLENDER_USER_RESOURCES`` points at a temporary folder before anything imports
   bpy, in this process and in the subprocesses the CLI tests start, so no test ever
   touches a real Blender profile.
@@ -18,6 +25,22 @@ import tempfile
 import pytest
 
 from helpers import ROOT  # tests/ is on sys.path under pytest
+
+LAYERS = ("core", "blender", "batch", "paper")
+BLENDER_MODULES = ("bpy", "bmesh", "mathutils", "addon_utils", "gpu", "bl_ext")
+
+
+class NoBlender:
+    """Meta-path finder that refuses Blender's modules (``SIMPLEX_DUAL_NO_BPY=1``)."""
+
+    def find_spec(self, name, path=None, target=None):
+        if name.split(".")[0] in BLENDER_MODULES:
+            raise ImportError(f"{name} is blocked: this test run proves the core needs no Blender")
+        return None
+
+
+if os.environ.get("SIMPLEX_DUAL_NO_BPY") == "1":
+    sys.meta_path.insert(0, NoBlender())
 EXTENSION_MODULE = "bl_ext.user_default.simplex_dual"
 
 _scratch = pathlib.Path(tempfile.mkdtemp(prefix="simplex_dual_tests_"))
@@ -26,6 +49,14 @@ os.symlink(ROOT, _scratch / "import" / "simplex_dual")
 sys.path.insert(0, str(_scratch / "import"))
 os.environ["BLENDER_USER_RESOURCES"] = str(_scratch / "blender_user")
 os.environ["SIMPLEX_DUAL_IMPORT_PATH"] = str(_scratch / "import")
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark every test with its layer, from the folder it lives in."""
+    for item in items:
+        layer = pathlib.Path(str(item.fspath)).parent.name
+        if layer in LAYERS:
+            item.add_marker(getattr(pytest.mark, layer))
 
 
 def pytest_sessionfinish(session, exitstatus):

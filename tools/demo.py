@@ -13,8 +13,8 @@ import sys
 
 import bpy
 
-from simplex_dual.operators.cli import main
-from simplex_dual.operators.file_io import write_mesh
+from simplex_dual.batch.cli import main
+from simplex_dual.blender.file_io import write_mesh
 
 
 def run(*args):

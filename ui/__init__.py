@@ -1,9 +1,10 @@
-"""Sidebar panel and menu entries."""
+"""The interface: the sidebar panel, menu entries and the scene settings they share with the operators."""
 
-from . import menus, panel
+from . import menus, panel, properties
 
 
 def register():
+    properties.register()
     panel.register()
     menus.register()
 
@@ -11,3 +12,4 @@ def register():
 def unregister():
     menus.unregister()
     panel.unregister()
+    properties.unregister()

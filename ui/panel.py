@@ -1,31 +1,14 @@
 """View3D ▸ Sidebar ▸ Simplex: what the active mesh is, conversions, round-trip check."""
 
 import bpy
-from bpy.props import BoolProperty, EnumProperty, FloatProperty, PointerProperty, StringProperty
 
-from ..core import DEFAULT_W
-from ..operators.colour import FIELDS
-from ..operators.convert import METHOD_ITEMS, draw_convert_options
-from ..operators.inspect import CHECK_PROPERTIES, statistics_of
-from ..operators.problems import problem_of
+from ..blender.coloring import FIELDS
+from ..blender import problems, statistics
+from ..blender.problems import problem_of
+from ..blender.statistics import forget_changed, statistics_of
+from ..operators.options import CONVERSION_OPTION_NAMES, draw_convert_options
 
 KIND_LABEL = {"triangulation": "Triangulation", "simplex": "Simplex Mesh", "other": "Neither"}
-
-
-class SimplexDualSettings(bpy.types.PropertyGroup):
-    """Options the panel passes to the operators, and the last round-trip result."""
-
-    method: EnumProperty(name="Method", items=METHOD_ITEMS, default="TANGENT_PLANES")
-    w: FloatProperty(name="Smoothness w", default=DEFAULT_W, min=0.0, soft_max=1.0, precision=4)
-    keep_original: BoolProperty(name="Keep Original", default=True)
-    use_evaluated: BoolProperty(name="Apply Modifiers", default=True)
-    reference: PointerProperty(name="Reference", type=bpy.types.Object, poll=lambda self, obj: obj.type == "MESH",
-                               description="Mesh to measure distances to; empty: the round trip's result")
-    legend_object: StringProperty()
-    legend_field: StringProperty()
-    legend_min: FloatProperty(precision=6)
-    legend_max: FloatProperty(precision=6)
-    __annotations__.update(CHECK_PROPERTIES)
 
 
 class VIEW3D_PT_simplex_dual(bpy.types.Panel):
@@ -42,7 +25,7 @@ class VIEW3D_PT_simplex_dual(bpy.types.Panel):
             layout.label(text="Select a mesh object", icon="INFO")
             return
         if context.mode != "OBJECT":
-            layout.label(text="Switch to Object Mode to analyse", icon="INFO")
+            layout.label(text="Switch to Object Mode to analyze", icon="INFO")
         else:
             draw_statistics(layout, obj, statistics_of(obj))
         box = layout.box()
@@ -51,11 +34,11 @@ class VIEW3D_PT_simplex_dual(bpy.types.Panel):
         row = box.row(align=True)
         for idname in ("object.to_simplex_mesh", "object.to_triangulation"):
             op = row.operator(idname)
-            op.method, op.w = settings.method, settings.w
-            op.keep_original, op.use_evaluated = settings.keep_original, settings.use_evaluated
+            for name in CONVERSION_OPTION_NAMES:
+                setattr(op, name, getattr(settings, name))
         if problem_of(obj):
             box.operator("mesh.simplex_dual_select_problems", icon="RESTRICT_SELECT_OFF")
-        draw_colouring(layout, obj, settings)
+        draw_coloring(layout, obj, settings)
         box = layout.box()
         box.operator("object.simplex_dual_round_trip", icon="FILE_REFRESH")
         if settings.check_object == obj.name:
@@ -65,9 +48,9 @@ class VIEW3D_PT_simplex_dual(bpy.types.Panel):
                            f"RMS {settings.check_rms:.4f}")
 
 
-def draw_colouring(layout, obj, settings):
+def draw_coloring(layout, obj, settings):
     box = layout.box()
-    box.label(text="Colour by")
+    box.label(text="Color by")
     grid = box.grid_flow(columns=2, even_columns=True, align=True)
     for key, label, _, _ in FIELDS:
         grid.operator("object.simplex_dual_color_by", text=label).field = key
@@ -113,16 +96,19 @@ def wrap(text, width):
     return lines + ([line] if line else [])
 
 
-CLASSES = (SimplexDualSettings, VIEW3D_PT_simplex_dual)
+CLASSES = (VIEW3D_PT_simplex_dual,)
 
 
 def register():
     for cls in CLASSES:
         bpy.utils.register_class(cls)
-    bpy.types.Scene.simplex_dual = bpy.props.PointerProperty(type=SimplexDualSettings)
+    bpy.app.handlers.depsgraph_update_post.append(forget_changed)
 
 
 def unregister():
-    del bpy.types.Scene.simplex_dual
+    if forget_changed in bpy.app.handlers.depsgraph_update_post:
+        bpy.app.handlers.depsgraph_update_post.remove(forget_changed)
     for cls in reversed(CLASSES):
         bpy.utils.unregister_class(cls)
+    statistics.forget_all()
+    problems.forget_all()

@@ -7,8 +7,9 @@ from simplex_dual.core import (DualTopology, bounding_box_diagonal, distance_sum
                                metro_samples, rebuild_points, sample_surface, simplex_geometry,
                                to_simplex)
 from simplex_dual.core.simplex_geometry import height_from_angle
-from simplex_dual.core.surface_distance import fan_triangles
-from meshes import icosphere, open_cap, torus_grid, two_components
+from simplex_dual.core.measurement import fan_triangles
+from simplex_dual.core import face_offsets_of_triangles
+from simplex_dual.core.generators import icosphere, open_cap, torus_grid, two_components
 
 
 @pytest.mark.parametrize("mesh", [icosphere(3), torus_grid(20, 9), open_cap()], ids=["sphere", "torus", "cap"])
@@ -52,7 +53,7 @@ def test_mean_curvature_estimate_on_a_sphere():
 ], ids=["sphere", "torus", "tube", "cap", "two"])
 def test_statistics_of_triangulations_and_their_duals(mesh, expected):
     V, F = mesh
-    stats = mesh_statistics(len(V), F.ravel(), np.arange(0, F.size + 1, 3))
+    stats = mesh_statistics(len(V), F.ravel(), face_offsets_of_triangles(len(F)))
     assert stats["kind"] == "triangulation"
     assert {k: stats[k] for k in expected} == expected
     sm = to_simplex(V, F)
@@ -64,7 +65,7 @@ def test_statistics_of_triangulations_and_their_duals(mesh, expected):
 def test_statistics_describe_bad_meshes_instead_of_refusing():
     V = np.zeros((6, 3))
     F = np.array([[0, 1, 2], [1, 0, 3], [0, 1, 4], [2, 3, 4]])
-    stats = mesh_statistics(len(V), F.ravel(), np.arange(0, F.size + 1, 3))
+    stats = mesh_statistics(len(V), F.ravel(), face_offsets_of_triangles(len(F)))
     assert stats["kind"] == "other" and stats["non_manifold_edges"] == 1 and stats["loose_vertices"] == 1
     np.testing.assert_array_equal(stats["problem_edges"], [[0, 1]])
     quads = mesh_statistics(4, np.arange(4), np.array([0, 4]))

@@ -8,29 +8,29 @@ import numpy as np
 import pytest
 
 from helpers import shared_mesh
+from simplex_dual.core import face_offsets_of_triangles
+from simplex_dual.core.paper import TABLE_1, paper_gains
 
 bpy = pytest.importorskip("bpy")
 
-# Table 1 of Galdames & Jaillet (2010): gains of tangent planes over center of mass, %.
-PAPER_GAINS = {"bun_zipper.ply": {"max": 16.85, "mean": 56.36, "rms": 50.62},
-               "horse.ply": {"max": 15.74, "mean": 62.50, "rms": 48.08},
-               "block.ply": {"max": 25.23, "mean": 24.07, "rms": 26.34}}
+PAPER_GAINS = {name: paper_gains(name) for name in TABLE_1}
 
 
 def load(name):
-    from simplex_dual.operators.file_io import imported_mesh
-    from simplex_dual.operators.mesh_data import mesh_points, triangulated_polygons
+    from simplex_dual.blender.file_io import imported_mesh
+    from simplex_dual.blender.mesh_data import mesh_points, triangulated_polygons
 
     with imported_mesh(str(shared_mesh(name))) as mesh:
         return mesh_points(mesh), triangulated_polygons(mesh)[0]
 
 
 def one_cycle(name, method, sampling="area", n_samples=300_000):
-    from simplex_dual.operators.evaluation import round_trip, surface_distance
+    from simplex_dual.blender.nearest import surface_distance
+    from simplex_dual.core import round_trip
 
     V, F = load(name)
     topology, original, back = round_trip(V, F, method)
-    faces = (topology.triangles.ravel(), np.arange(0, topology.triangles.size + 1, 3))
+    faces = (topology.triangles.ravel(), face_offsets_of_triangles(topology.n_triangles))
     return surface_distance((original, *faces), (back, *faces), n_samples=n_samples, sampling=sampling)
 
 
@@ -53,7 +53,7 @@ def test_higher_genus_round_trips_exactly(name, genus):
     from simplex_dual.core import mesh_statistics, to_simplex, to_triangles
 
     V, F = load(name)
-    stats = mesh_statistics(len(V), F.ravel(), np.arange(0, F.size + 1, 3))
+    stats = mesh_statistics(len(V), F.ravel(), face_offsets_of_triangles(len(F)))
     assert stats["genus"] == genus
     sm = to_simplex(V, F)
     tm = to_triangles(sm.points, sm.corner_verts, sm.face_offsets, sm.lead_face)
@@ -89,7 +89,7 @@ def test_max_never_worse_than_center_of_mass(name):
 
 
 def test_figure_6_brain_150_cycles_at_least_3x_better():
-    from simplex_dual.operators.evaluation import cycle_errors
+    from simplex_dual.core import cycle_errors
 
     V, F = load("brain.ply")
     com = cycle_errors(V, F, 150, "center_of_mass")[-1]

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from meshes import icosphere, open_cap, torus_grid, two_components
+from simplex_dual.core.generators import icosphere, open_cap, torus_grid, two_components
 
 bpy = pytest.importorskip("bpy")
 
@@ -178,11 +178,11 @@ def test_undo_restores_the_scene(scene):
 ], ids=["sphere", "torus", "tube", "two"])
 def test_panel_figures(scene, installed, mesh, expected):
     obj = mesh_object("M", *mesh)
-    stats = installed.operators.inspect.statistics_of(obj)
+    stats = installed.blender.statistics.statistics_of(obj)
     assert {k: stats[k] for k in expected} == expected
     select_only(obj)
     bpy.ops.object.to_simplex_mesh()
-    dual = installed.operators.inspect.statistics_of(bpy.context.active_object)
+    dual = installed.blender.statistics.statistics_of(bpy.context.active_object)
     assert dual["kind"] == "simplex" and dual["genus"] == stats["genus"]
 
 

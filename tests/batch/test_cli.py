@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from helpers import run_cli, shared_mesh
-from meshes import icosphere, open_cap, torus_grid, write_obj, write_ply
+from simplex_dual.core.generators import icosphere, open_cap, torus_grid, write_obj, write_ply
 
 
 def digest(path):
@@ -34,8 +34,8 @@ def files(tmp_path):
 
 
 def triangles_in(path):
-    from simplex_dual.operators.file_io import imported_mesh
-    from simplex_dual.operators.mesh_data import mesh_polygons
+    from simplex_dual.blender.file_io import imported_mesh
+    from simplex_dual.blender.mesh_data import mesh_polygons
 
     with imported_mesh(str(path)) as mesh:
         corner_verts, _ = mesh_polygons(mesh)

@@ -165,7 +165,7 @@ def check_writable(path, triangles_only):
 def write_mesh(mesh, path, object_properties=None, colors="NONE"):
     """Write ``mesh`` to ``path`` through a temporary file in the same folder, then rename.
 
-    ``colors``: 'NONE' or 'SRGB', whether a PLY carries the active colour attribute.
+    ``colors``: 'NONE' or 'SRGB', whether a PLY carries the active color attribute.
     """
     ext = check_writable(path, triangles_only=is_triangle_mesh(mesh))
     folder = os.path.dirname(os.path.abspath(path))

@@ -6,7 +6,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from simplex_dual.core import MeshError, mesh_statistics, to_simplex, to_triangles
-from meshes import icosphere, torus_grid
+from simplex_dual.core import face_offsets_of_triangles
+from simplex_dual.core.generators import icosphere, torus_grid
 
 
 def relabel(V, F, rng):
@@ -48,7 +49,7 @@ def surfaces(draw):
 
 
 def manifold(V, F):
-    stats = mesh_statistics(len(V), F.ravel(), np.arange(0, F.size + 1, 3))
+    stats = mesh_statistics(len(V), F.ravel(), face_offsets_of_triangles(len(F)))
     return stats if stats["kind"] == "triangulation" else None
 
 

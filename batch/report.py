@@ -1,7 +1,7 @@
 """The headless report: Table 1 row, Figure 8 heat maps, Figure 6 curves, index.html + report.json.
 
 For every input: one cycle per method (the round-trip meshes are written beside the
-report and measured exactly as ``compare`` measures them), the original coloured by
+report and measured exactly as ``compare`` measures them), the original colored by
 the distance of its vertices to each result on one shared scale, rendered with
 Workbench, and the error-versus-cycle curves as SVG.
 """
@@ -13,86 +13,23 @@ import time
 
 import bpy
 import numpy as np
-from mathutils import Vector
 
-from ..core import DEFAULT_W, colormap
-from .conversion import CONVERTERS, TO_SIMPLEX, TO_TRIANGLES
-from .evaluation import METHODS, Progress, cycle_errors, surface_distance
-from .file_io import blender_output_silenced, imported_mesh, read_mesh_arrays, write_mesh, write_text
-from .mesh_data import mesh_points, mesh_polygons, new_mesh, triangulated_polygons
+from ..blender.conversion import CONVERTERS, TO_SIMPLEX, TO_TRIANGLES
+from ..blender.file_io import imported_mesh, read_mesh_arrays, write_mesh, write_text
+from ..blender.mesh_data import mesh_points, mesh_polygons, new_mesh, triangulated_polygons
+from ..blender.nearest import surface_distance
+from ..blender.render import render_colored
+from ..core import DEFAULT_W, colormap, cycle_errors
 from .plots import line_plot_svg
+from .progress import Progress, core_method
 
-IMAGE_SIZE = (800, 600)
-
-
-def frame_camera(camera, points, aspect):
-    """Orthographic camera looking along the bounding box's thinnest axis (tilted a little), its
-    middle axis up (a landscape picture), centred on the points as projected and framing them all."""
-    lo, hi = points.min(axis=0), points.max(axis=0)
-    center, extent = (lo + hi) / 2, hi - lo
-    order = np.argsort(extent)
-    view, up = np.eye(3)[order[0]], np.eye(3)[order[1]]
-    direction = view + 0.35 * np.cross(up, view) + 0.25 * up
-    direction /= np.linalg.norm(direction)
-    rotation = Vector(-direction).to_track_quat("-Z", "Y").to_matrix()
-    right, image_up = np.array(rotation.col[0]), np.array(rotation.col[1])
-    offset = points - center
-    u, v = offset @ right, offset @ image_up
-    mid = right * (u.max() + u.min()) / 2 + image_up * (v.max() + v.min()) / 2
-    width, height = u.max() - u.min(), v.max() - v.min()
-    distance = 2.0 * np.linalg.norm(extent) + 1e-9
-    camera.data.type = "ORTHO"
-    camera.data.ortho_scale = 1.08 * max(width, height * aspect, 1e-9)
-    camera.location = Vector(center + mid + direction * distance)
-    camera.rotation_euler = rotation.to_euler()
-    camera.data.clip_start, camera.data.clip_end = distance * 1e-3, distance * 4
-
-
-def render_colored(points, triangles, rgba, path, size=IMAGE_SIZE):
-    """Render triangles coloured per vertex (linear RGBA (n, 4)) with Workbench into PNG ``path``."""
-    scene = bpy.data.scenes.new("simplex_dual_render")
-    mesh = new_mesh("simplex_dual_render", points, triangles.ravel(), np.arange(0, triangles.size + 1, 3))
-    colours = mesh.color_attributes.new("colour", "FLOAT_COLOR", "POINT")
-    colours.data.foreach_set("color", rgba.astype(np.float32).ravel())
-    mesh.color_attributes.active_color = colours
-    obj = bpy.data.objects.new("simplex_dual_render", mesh)
-    camera = bpy.data.objects.new("simplex_dual_camera", bpy.data.cameras.new("simplex_dual_camera"))
+def write_colored(points, corner_verts, offsets, rgba, path):
+    """The original mesh with its distance colors as a PLY (sRGB vertex colors); returns the file name."""
+    mesh = new_mesh("colored", points, corner_verts, offsets)
     try:
-        scene.collection.objects.link(obj)
-        scene.collection.objects.link(camera)
-        scene.camera = camera
-        render = scene.render
-        render.engine = "BLENDER_WORKBENCH"
-        render.resolution_x, render.resolution_y = size
-        render.resolution_percentage = 100
-        render.image_settings.file_format = "PNG"
-        render.filepath = path
-        scene.display.shading.light = "STUDIO"
-        scene.display.shading.color_type = "VERTEX"
-        scene.display_settings.display_device = "sRGB"
-        scene.view_settings.view_transform = "Standard"
-        scene.world = bpy.data.worlds.new("simplex_dual_world")
-        scene.world.color = (1.0, 1.0, 1.0)
-        frame_camera(camera, points, size[0] / size[1])
-        with blender_output_silenced():
-            bpy.ops.render.render(write_still=True, scene=scene.name)
-    finally:
-        bpy.data.objects.remove(obj)
-        bpy.data.objects.remove(camera)
-        bpy.data.meshes.remove(mesh)
-        world = scene.world
-        bpy.data.scenes.remove(scene)
-        if world is not None:
-            bpy.data.worlds.remove(world)
-
-
-def write_coloured(points, corner_verts, offsets, rgba, path):
-    """The original mesh with its distance colours as a PLY (sRGB vertex colours); returns the file name."""
-    mesh = new_mesh("coloured", points, corner_verts, offsets)
-    try:
-        colours = mesh.color_attributes.new("distance", "FLOAT_COLOR", "POINT")
-        colours.data.foreach_set("color", rgba.astype(np.float32).ravel())
-        mesh.color_attributes.active_color = colours
+        colors = mesh.color_attributes.new("distance", "FLOAT_COLOR", "POINT")
+        colors.data.foreach_set("color", rgba.astype(np.float32).ravel())
+        mesh.color_attributes.active_color = colors
         write_mesh(mesh, path, colors="SRGB")
     finally:
         bpy.data.meshes.remove(mesh)
@@ -101,10 +38,10 @@ def write_coloured(points, corner_verts, offsets, rgba, path):
 
 def write_round_trip(mesh, target, method):
     """TM -> SM -> TM of bpy ``mesh`` with ``method``, written to ``target`` (PLY) as ``to-triangles`` writes it."""
-    core_method = METHODS[method]
-    simplex = CONVERTERS[TO_SIMPLEX](mesh, "simplex", core_method, DEFAULT_W).mesh
+    core_method_name = core_method(method)
+    simplex = CONVERTERS[TO_SIMPLEX](mesh, "simplex", core_method_name, DEFAULT_W).mesh
     try:
-        back = CONVERTERS[TO_TRIANGLES](simplex, "round_trip", core_method, DEFAULT_W).mesh
+        back = CONVERTERS[TO_TRIANGLES](simplex, "round_trip", core_method_name, DEFAULT_W).mesh
     finally:
         bpy.data.meshes.remove(simplex)
     try:
@@ -135,7 +72,7 @@ def mesh_report(path, folder, methods, cycles, say):
         say(f"{stem}: {method} one cycle measured ({time.perf_counter() - started:.1f} s)")
         if cycles:
             progress = Progress(say, f"{stem}: {method}", interval=2.0)
-            rows = cycle_errors(points, triangles, cycles, METHODS[method], progress=progress)
+            rows = cycle_errors(points, triangles, cycles, core_method(method), progress=progress)
             entry["methods"][method]["cycles"] = rows
     if {"center-of-mass", "tangent-planes"} <= set(methods):
         com, ours = (entry["methods"][m]["distance"] for m in ("center-of-mass", "tangent-planes"))
@@ -144,19 +81,19 @@ def mesh_report(path, folder, methods, cycles, say):
     used = np.zeros(len(points), dtype=bool)
     used[cv] = True
     # One scale for every method, topped at the 99th percentile of all their vertex distances
-    # (a few outliers would otherwise leave the whole surface at the bottom colour); larger
-    # distances are clipped to the top colour, the largest included.
+    # (a few outliers would otherwise leave the whole surface at the bottom color); larger
+    # distances are clipped to the top color, the largest included.
     every = np.concatenate([e["_vertex_distances"][used] for e in entry["methods"].values()])
     top = float(np.percentile(every, 99.0)) or float(every.max()) or 1.0
     diagonal = next(iter(entry["methods"].values()))["distance"]["diagonal"]
-    entry["colour_scale"] = {"min": 0.0, "max": top, "max_ratio": top / diagonal, "map": "viridis-like",
+    entry["color_scale"] = {"min": 0.0, "max": top, "max_ratio": top / diagonal, "map": "viridis-like",
                              "clipped_above": "99th percentile of the vertex distances of all methods"}
     for method, data in entry["methods"].items():
         image = f"{method}.png"
         rgba = colormap(data.pop("_vertex_distances"), 0.0, top)
         render_colored(points, triangles, rgba, os.path.join(folder, image))
         data["image"] = image
-        data["coloured_mesh"] = write_coloured(points, cv, offsets, rgba, os.path.join(folder, f"{method}-coloured.ply"))
+        data["colored_mesh"] = write_colored(points, cv, offsets, rgba, os.path.join(folder, f"{method}-colored.ply"))
         say(f"{stem}: {method} rendered")
     if cycles:
         series = {}
@@ -178,7 +115,7 @@ def build_report(inputs, out, methods, cycles, say):
         stem = os.path.splitext(os.path.basename(path))[0]
         entries.append(mesh_report(os.path.abspath(path), os.path.join(out, stem), methods, cycles, say))
         for method_data in entries[-1]["methods"].values():
-            for key in ("image", "round_trip", "coloured_mesh"):
+            for key in ("image", "round_trip", "colored_mesh"):
                 method_data[key] = f"{stem}/{method_data[key]}"
         if "cycles_plot" in entries[-1]:
             entries[-1]["cycles_plot"] = f"{stem}/{entries[-1]['cycles_plot']}"
@@ -215,8 +152,8 @@ def report_html(report):
             parts.append("<tr><th>gain</th><td></td>" + "".join(f"<td>{g[k]:.1f} %</td>"
                                                                for k in ("max", "mean", "rms")) + "</tr>")
         parts.append("</table>")
-        scale = entry["colour_scale"]
-        parts.append(f"<p>Vertices coloured by their distance to each result, one scale for all: 0 "
+        scale = entry["color_scale"]
+        parts.append(f"<p>Vertices colored by their distance to each result, one scale for all: 0 "
                      f"<span class='bar' style='display:inline-block;vertical-align:middle'></span> "
                      f"{scale['max_ratio']:.6f} (and above)</p><div class='row'>")
         for method, data in entry["methods"].items():

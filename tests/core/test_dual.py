@@ -6,7 +6,8 @@ import pytest
 from simplex_dual.core import (CENTER_OF_MASS, DualTopology, MeshError, simplex_points, to_simplex,
                                to_triangles, triangulation_points)
 from simplex_dual.core.dual import face_groups, neighbour_means, triangle_sums
-from meshes import icosphere, open_cap, torus_grid, two_components
+from simplex_dual.core import face_offsets_of_triangles
+from simplex_dual.core.generators import icosphere, open_cap, torus_grid, two_components
 
 
 def round_trip(V, F, **options):
@@ -170,7 +171,7 @@ def test_refuses_bad_triangle_input():
 
 def test_refuses_a_triangulation_given_as_simplex_mesh():
     V, F = icosphere(1)
-    error = refused("not_3_connected", lambda: to_triangles(V, F.ravel(), np.arange(0, F.size + 1, 3)))
+    error = refused("not_3_connected", lambda: to_triangles(V, F.ravel(), face_offsets_of_triangles(len(F))))
     assert error.domain == "VERT" and len(error.indices) == len(V)
 
 

@@ -1,4 +1,4 @@
-"""The headless report and the colouring tools, checked on generated meshes."""
+"""The headless report and the coloring tools, checked on generated meshes."""
 
 import json
 import os
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from helpers import run_cli
-from meshes import icosphere, torus_grid, write_ply
+from simplex_dual.core.generators import icosphere, torus_grid, write_ply
 
 bpy = pytest.importorskip("bpy")
 
@@ -45,31 +45,31 @@ def test_images_are_real_renders(report):
         assert 0.1 < background < 0.95                              # the mesh fills part of the frame
 
 
-def test_colours_follow_the_distances_on_one_shared_scale(report):
+def test_colors_follow_the_distances_on_one_shared_scale(report):
     from simplex_dual.core.colormap import SEQUENTIAL, _rgb, colormap, srgb_to_linear
-    from simplex_dual.operators.evaluation import vertex_distances
-    from simplex_dual.operators.file_io import imported_mesh
-    from simplex_dual.operators.mesh_data import get_attribute, mesh_points, mesh_polygons
+    from simplex_dual.blender.nearest import vertex_distances
+    from simplex_dual.blender.file_io import imported_mesh
+    from simplex_dual.blender.mesh_data import get_attribute, mesh_points, mesh_polygons
 
     folder, data = report
     entry = data["meshes"][0]
-    distances, colours = {}, {}
+    distances, colors = {}, {}
     for method, info in entry["methods"].items():
-        with imported_mesh(str(folder / "out" / info["coloured_mesh"])) as mesh:
+        with imported_mesh(str(folder / "out" / info["colored_mesh"])) as mesh:
             original = mesh_points(mesh)
-            colours[method] = next(get_attribute(mesh, a.name) for a in mesh.color_attributes)[:, :3]
+            colors[method] = next(get_attribute(mesh, a.name) for a in mesh.color_attributes)[:, :3]
         with imported_mesh(str(folder / "out" / info["round_trip"])) as mesh:
             distances[method] = vertex_distances(original, (mesh_points(mesh), *mesh_polygons(mesh)))
     top, bottom = srgb_to_linear(_rgb(SEQUENTIAL)[[-1, 0]])
     worst = max(distances, key=lambda m: distances[m].max())       # center of mass, as it shrinks
     assert worst == "center-of-mass"
-    np.testing.assert_allclose(colours[worst][np.argmax(distances[worst])], top, atol=0.01)
-    for method in distances:  # every vertex: the colour of its distance on the shared scale (8-bit PLY)
-        expected = colormap(distances[method], 0.0, entry["colour_scale"]["max"])[:, :3]
-        np.testing.assert_allclose(colours[method], expected, atol=0.01)
-    assert np.abs(colours["tangent-planes"] - bottom).sum(axis=1).min() < 0.02
+    np.testing.assert_allclose(colors[worst][np.argmax(distances[worst])], top, atol=0.01)
+    for method in distances:  # every vertex: the color of its distance on the shared scale (8-bit PLY)
+        expected = colormap(distances[method], 0.0, entry["color_scale"]["max"])[:, :3]
+        np.testing.assert_allclose(colors[method], expected, atol=0.01)
+    assert np.abs(colors["tangent-planes"] - bottom).sum(axis=1).min() < 0.02
     # One scale: the better method is darker on average.
-    assert colours["tangent-planes"].sum(axis=1).mean() < colours["center-of-mass"].sum(axis=1).mean()
+    assert colors["tangent-planes"].sum(axis=1).mean() < colors["center-of-mass"].sum(axis=1).mean()
 
 
 def test_html_references_files_that_exist(report):
@@ -116,7 +116,7 @@ def add_mesh(name, V, F):
     return obj
 
 
-def colours_of(obj, name):
+def colors_of(obj, name):
     attribute = obj.data.color_attributes[name]
     values = np.empty(4 * len(attribute.data), dtype=np.float32)
     attribute.data.foreach_get("color", values)
@@ -124,7 +124,7 @@ def colours_of(obj, name):
 
 
 @pytest.mark.parametrize("field", ["SIMPLEX_ANGLE", "MEAN_CURVATURE", "METRIC_DEVIATION"])
-def test_colour_a_simplex_mesh_by_its_geometry(scene, field):
+def test_color_a_simplex_mesh_by_its_geometry(scene, field):
     add_mesh("Ball", *icosphere(3))
     bpy.ops.object.to_simplex_mesh()
     simplex = bpy.context.active_object
@@ -132,19 +132,19 @@ def test_colour_a_simplex_mesh_by_its_geometry(scene, field):
     settings = bpy.context.scene.simplex_dual
     name = [a.name for a in simplex.data.color_attributes][0]
     assert simplex.data.color_attributes.active_color.name == name
-    colours = colours_of(simplex, name)
-    assert np.isfinite(colours).all() and colours[:, :3].std(axis=0).max() > 0.01
+    colors = colors_of(simplex, name)
+    assert np.isfinite(colors).all() and colors[:, :3].std(axis=0).max() > 0.01
     assert settings.legend_object == simplex.name and settings.legend_min < settings.legend_max
 
 
-def test_colour_by_geometry_refuses_a_triangulation(scene):
+def test_color_by_geometry_refuses_a_triangulation(scene):
     add_mesh("Ball", *icosphere(1))
     with pytest.raises(RuntimeError) as info:
         bpy.ops.object.simplex_dual_color_by(field="SIMPLEX_ANGLE")
     assert "needs a simplex mesh" in str(info.value)
 
 
-def test_colour_by_distance_to_the_round_trip_and_to_a_reference(scene):
+def test_color_by_distance_to_the_round_trip_and_to_a_reference(scene):
     ball = add_mesh("Ball", *icosphere(3))
     settings = bpy.context.scene.simplex_dual
     settings.method = "CENTER_OF_MASS"
@@ -159,7 +159,7 @@ def test_colour_by_distance_to_the_round_trip_and_to_a_reference(scene):
     assert settings.legend_max == pytest.approx(0.01, rel=0.05)
 
 
-def test_show_colours_and_overlay(scene):
+def test_show_colors_and_overlay(scene):
     add_mesh("Ball", *icosphere(2))
     bpy.ops.object.to_simplex_mesh()
     result = bpy.context.active_object

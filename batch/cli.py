@@ -17,13 +17,16 @@ import time
 import bpy
 import numpy as np
 
-from ..core import DEFAULT_W, METRO, SAMPLINGS, DualTopology, MeshError, mesh_statistics, simplex_geometry
-from .conversion import CONVERTERS, TO_SIMPLEX, TO_TRIANGLES
-from .evaluation import METHODS, Progress, cycle_errors, surface_distance
-from .file_io import (FORMATS, FileError, check_writable, extension_of, imported_mesh, read_mesh_arrays,
-                      write_mesh, write_text)
+from ..blender.conversion import CONVERTERS, TO_SIMPLEX, TO_TRIANGLES
+from ..blender.file_io import (FORMATS, FileError, check_writable, extension_of, imported_mesh, read_mesh_arrays,
+                               write_mesh, write_text)
+from ..blender.nearest import surface_distance
+from ..core import (DEFAULT_W, METHODS, METRO, SAMPLINGS, DualTopology, MeshError, cycle_errors, mesh_statistics,
+                    simplex_geometry)
+from .progress import Progress, cli_method, core_method
 
 PROG = "simplex_dual"
+CLI_METHODS = tuple(cli_method(m) for m in METHODS)  # the command line spells core.METHODS with '-'
 
 
 class UsageError(Exception):
@@ -41,7 +44,7 @@ def build_parser():
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=Parser)
 
     def method_options(p):
-        p.add_argument("--method", choices=sorted(METHODS), default="tangent-planes",
+        p.add_argument("--method", choices=CLI_METHODS, default=CLI_METHODS[0],
                        help="where dual vertices go (default: tangent-planes)")
         p.add_argument("--w", type=float, default=DEFAULT_W,
                        help=f"smoothness w of eq. (15) (default {DEFAULT_W:.6f}, exact on spheres)")
@@ -82,7 +85,7 @@ def build_parser():
 
     p = commands.add_parser("report", help="one-cycle distances, heat-map renders, error curves: index.html",
                             description="For every input: the Table 1 row (one cycle per method), renders of "
-                            "the original coloured by its distance to each result on one shared scale (Figure 8), "
+                            "the original colored by its distance to each result on one shared scale (Figure 8), "
                             "the error over N cycles (Figure 6), in DIR/index.html and DIR/report.json.")
     p.add_argument("inputs", nargs="+", metavar="IN")
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="report folder (created if missing)")
@@ -169,7 +172,7 @@ def convert_command(args):
     check_method(args)
     direction = TO_SIMPLEX if args.command == "to-simplex" else TO_TRIANGLES
     plan = plan_conversions(args, direction)
-    method = METHODS[args.method]
+    method = core_method(args.method)
     failed = 0
     for source, target in plan:
         try:
@@ -229,7 +232,7 @@ def cycle_command(args):
     progress = None if quiet else Progress(lambda line: print(line, file=sys.stderr, flush=True),
                                            os.path.basename(args.input))
     try:
-        rows = cycle_errors(V, F, args.cycles, METHODS[args.method], args.w, progress)
+        rows = cycle_errors(V, F, args.cycles, core_method(args.method), args.w, progress)
     except MeshError as error:
         raise about(args.input, error) from None
     data = {"method": args.method, "w": args.w, "input": args.input, "cycles": rows}
@@ -245,7 +248,7 @@ def cycle_command(args):
 def compare_command(args):
     check_json_target(args, [args.a, args.b])
     A, B = read_arrays(args.a)[:3], read_arrays(args.b)[:3]
-    summary = surface_distance(A, B, args.samples, sampling=args.sampling)
+    summary = surface_distance(A, B, n_samples=args.samples, sampling=args.sampling)
     summary.pop("vertex_distances")
     data = {"a": args.a, "b": args.b, **summary}
     if args.json:
@@ -286,9 +289,9 @@ def report_command(args):
     from .report import build_report
 
     methods = [m.strip() for m in args.methods.split(",") if m.strip()]
-    unknown = [m for m in methods if m not in METHODS]
+    unknown = [m for m in methods if m not in CLI_METHODS]
     if unknown or not methods:
-        raise UsageError(f"--methods: unknown {', '.join(unknown) or '(none)'}; choose from {', '.join(sorted(METHODS))}")
+        raise UsageError(f"--methods: unknown {', '.join(unknown) or '(none)'}; choose from {', '.join(CLI_METHODS)}")
     if args.cycles < 0:
         raise UsageError("--cycles must be 0 or more")
     parent = os.path.dirname(os.path.abspath(args.output))

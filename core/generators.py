@@ -1,4 +1,7 @@
-"""Meshes generated in numpy for tests that must run without ../shared or Blender."""
+"""Meshes generated in numpy: the shared test, demo and benchmark meshes (no files, no Blender).
+
+Each returns (V (n, 3) float64, F (m, 3) int64 counter-clockwise triangles); the writers
+make small ASCII files for tests of the batch command."""
 
 import pathlib
 

@@ -1,0 +1,1 @@
+"""The batch command (``simplex_dual …`` on the command line) and its HTML report."""

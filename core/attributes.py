@@ -1,0 +1,34 @@
+"""Mesh attributes as plain arrays: what crosses the dual, what files hold.
+
+An attribute is named, lives on one *domain* and has one *data type*, with Blender's
+spellings so that the Blender layer maps them one to one:
+
+    domain:    "POINT" | "EDGE" | "FACE" | "CORNER"
+    data_type: "FLOAT" (n,) float32, "INT" (n,) int32, "INT8" (n,) int8, "BOOLEAN" (n,) bool,
+               "FLOAT2" (n, 2) float32, "INT32_2D" (n, 2) int32, "FLOAT_VECTOR" (n, 3) float32,
+               "FLOAT_COLOR" (n, 4) float32 (linear), "BYTE_COLOR" (n, 4) uint8 (sRGB),
+               "QUATERNION" (n, 4) float32 (w, x, y, z), "FLOAT4X4" (n, 4, 4) float32
+
+Meshes pass attributes as ``{name: Attribute}``, in the order they should be created.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+DOMAINS = ("POINT", "EDGE", "FACE", "CORNER")
+DATA_TYPES = {  # Blender data type -> (numpy dtype, shape of one element)
+    "FLOAT": (np.float32, ()), "INT": (np.int32, ()), "INT8": (np.int8, ()), "BOOLEAN": (np.bool_, ()),
+    "FLOAT2": (np.float32, (2,)), "INT32_2D": (np.int32, (2,)), "FLOAT_VECTOR": (np.float32, (3,)),
+    "FLOAT_COLOR": (np.float32, (4,)), "BYTE_COLOR": (np.uint8, (4,)), "QUATERNION": (np.float32, (4,)),
+    "FLOAT4X4": (np.float32, (4, 4)),
+}
+
+
+@dataclass(frozen=True)
+class Attribute:
+    """One attribute: ``values`` (n, *element shape) of ``data_type`` on ``domain``."""
+
+    domain: str
+    data_type: str
+    values: np.ndarray
