@@ -32,3 +32,30 @@ class Attribute:
     domain: str
     data_type: str
     values: np.ndarray
+
+
+@dataclass
+class PolygonMesh:
+    """A polygon mesh as arrays, with its attributes: what files hold and what crosses the dual.
+
+    points: (n, 3) float64. corner_verts: (k,) int64, the vertex of every face corner,
+    faces stored one after another; face_offsets: (f+1,) int64, face i owns corners
+    face_offsets[i]:face_offsets[i+1]. edges: (e, 2) int64 vertex pairs in the mesh's own
+    edge order, or None where the source has no explicit edges (then EDGE attributes
+    cannot be given). attributes: {name: Attribute}, sizes matching their domains.
+    """
+
+    points: np.ndarray
+    corner_verts: np.ndarray
+    face_offsets: np.ndarray
+    edges: np.ndarray = None
+    attributes: dict = None
+
+    def __post_init__(self):
+        if self.attributes is None:
+            self.attributes = {}
+
+    def domain_size(self, domain):
+        """Number of elements of ``domain`` ("POINT", "EDGE", "FACE", "CORNER")."""
+        return {"POINT": len(self.points), "EDGE": 0 if self.edges is None else len(self.edges),
+                "FACE": len(self.face_offsets) - 1, "CORNER": len(self.corner_verts)}[domain]
