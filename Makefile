@@ -8,7 +8,7 @@ VERSION := $(shell sed -n 's/^version = "\(.*\)"/\1/p' blender_manifest.toml)
 ZIP := dist/simplex_dual-$(VERSION).zip
 SOURCES := $(shell find __init__.py __main__.py blender_manifest.toml core operators ui -name '*.py' -o -name '*.toml')
 
-.PHONY: venv build demo test clean results
+.PHONY: venv build demo test test-core lint clean results
 
 venv: $(VENV)/.installed
 
@@ -32,9 +32,17 @@ demo: $(ZIP)
 	$(PY) tools/demo.py out/demo
 
 # pytest exits 5 when it collected no test: that is a failure here, not a pass.
+# Skipped tests print their reason (-rs in pytest.ini).
+PYTEST = status=$$?; if [ $$status -eq 5 ]; then echo "pytest collected no tests"; exit 1; fi; exit $$status
 test: $(VENV)/.installed
-	$(PY) -m pytest -q tests; status=$$?; \
-	  if [ $$status -eq 5 ]; then echo "pytest collected no tests"; exit 1; fi; exit $$status
+	$(PY) -m pytest -q tests; $(PYTEST)
+
+# The Blender-free layer alone, with Blender's modules made unimportable: proves core/ needs no bpy.
+test-core: $(VENV)/.installed
+	SIMPLEX_DUAL_NO_BPY=1 $(PY) -m pytest -q -m core tests/core; $(PYTEST)
+
+lint: $(VENV)/.installed
+	$(VENV)/bin/ruff check .
 
 clean:
 	rm -rf dist out build .pytest_cache

@@ -15,10 +15,9 @@ import time
 
 os.environ.setdefault("BLENDER_USER_RESOURCES", tempfile.mkdtemp(prefix="simplex_dual_bench_"))
 
-from simplex_dual.core.generators import icosphere, torus_grid, write_ply  # noqa: E402
-
 from simplex_dual.batch.cli import main as cli  # noqa: E402
 from simplex_dual.batch.cli import read_arrays  # noqa: E402
+from simplex_dual.core.generators import icosphere, torus_grid, write_ply  # noqa: E402
 
 SHARED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shared", "data", "meshes")
 

@@ -18,7 +18,6 @@ os.environ.setdefault("BLENDER_USER_RESOURCES", tempfile.mkdtemp(prefix="simplex
 
 import bpy  # noqa: E402
 import numpy as np  # noqa: E402
-
 from timing import median_seconds  # noqa: E402
 
 REPEATS = 7

@@ -7,16 +7,13 @@ Pure numpy, no Blender. Times are medians over repeats in this one process; the 
 """
 
 import json
-import os
 import sys
 import tracemalloc
 
-
-
-from simplex_dual.core.generators import icosphere  # noqa: E402
+from timing import median_seconds  # noqa: E402
 
 from simplex_dual.core import to_simplex, to_triangles  # noqa: E402
-from timing import median_seconds  # noqa: E402
+from simplex_dual.core.generators import icosphere  # noqa: E402
 
 
 def peak_mib(call):
@@ -54,7 +51,8 @@ def main(quick=False):
               f"x{row['to_triangles_s'] / base['to_triangles_s']:.1f} to_triangles")
     target = next((r for r in rows if r["triangles"] == 327_680), None)
     if target:
-        print(f"327,680 triangles: to_simplex {target['to_simplex_s']:.3f} s = {target['to_simplex_s'] / 0.25:.2f} x the 0.25 s target")
+        seconds = target["to_simplex_s"]
+        print(f"327,680 triangles: to_simplex {seconds:.3f} s = {seconds / 0.25:.2f} x the 0.25 s target")
     return rows
 
 

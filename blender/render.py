@@ -4,6 +4,7 @@ import bpy
 import numpy as np
 from mathutils import Vector
 
+from ..core import face_offsets_of_triangles
 from .file_io import blender_output_silenced
 from .mesh_data import new_mesh
 
@@ -36,7 +37,7 @@ def frame_camera(camera, points, aspect):
 def render_colored(points, triangles, rgba, path, size=IMAGE_SIZE):
     """Render triangles colored per vertex (linear RGBA (n, 4)) with Workbench into PNG ``path``."""
     scene = bpy.data.scenes.new("simplex_dual_render")
-    mesh = new_mesh("simplex_dual_render", points, triangles.ravel(), np.arange(0, triangles.size + 1, 3))
+    mesh = new_mesh("simplex_dual_render", points, triangles.ravel(), face_offsets_of_triangles(len(triangles)))
     colors = mesh.color_attributes.new("color", "FLOAT_COLOR", "POINT")
     colors.data.foreach_set("color", rgba.astype(np.float32).ravel())
     mesh.color_attributes.active_color = colors

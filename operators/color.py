@@ -7,6 +7,7 @@ from ..blender.coloring import FIELDS, KIND, LABEL, attribute_name, field_values
 from ..core import MeshError, finite_range, symmetric_range
 from .options import CORE_METHOD, ActiveMeshInObjectMode
 
+
 class OBJECT_OT_simplex_dual_color_by(ActiveMeshInObjectMode, bpy.types.Operator):
     """Color the active mesh by a per-vertex quantity (a color attribute, with its range in the panel)"""
 

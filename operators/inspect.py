@@ -10,7 +10,6 @@ from ..core import MeshError, round_trip_of_arrays
 from .options import CORE_METHOD, ActiveMeshInObjectMode
 
 
-
 class OBJECT_OT_simplex_dual_select_non_manifold(ActiveMeshInObjectMode, bpy.types.Operator):
     """Select the non-manifold or inconsistently oriented elements of the active mesh in Edit Mode"""
 

@@ -23,7 +23,6 @@ import sys
 import tempfile
 
 import pytest
-
 from helpers import ROOT  # tests/ is on sys.path under pytest
 
 LAYERS = ("core", "blender", "batch", "paper")

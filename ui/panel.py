@@ -2,8 +2,8 @@
 
 import bpy
 
-from ..blender.coloring import FIELDS
 from ..blender import problems, statistics
+from ..blender.coloring import FIELDS
 from ..blender.problems import problem_of
 from ..blender.statistics import forget_changed, statistics_of
 from ..operators.options import CONVERSION_OPTION_NAMES, draw_convert_options

@@ -6,8 +6,8 @@ import os
 
 import numpy as np
 import pytest
-
 from helpers import run_cli, shared_mesh
+
 from simplex_dual.core.generators import icosphere, open_cap, torus_grid, write_obj, write_ply
 
 
@@ -179,7 +179,7 @@ def test_degenerate_but_valid_meshes_convert_to_finite_coordinates(files):
     write_ply(files / "flat.ply", V, F)
     out = run_cli("to-simplex", files / "flat.ply", "-o", files / "flat_sm.obj")
     assert out.returncode == 0, out.stderr
-    coords = [list(map(float, l.split()[1:])) for l in open(files / "flat_sm.obj") if l.startswith("v ")]
+    coords = [list(map(float, line.split()[1:])) for line in open(files / "flat_sm.obj") if line.startswith("v ")]
     assert np.isfinite(coords).all()
 
 

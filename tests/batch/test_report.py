@@ -6,8 +6,8 @@ import re
 
 import numpy as np
 import pytest
-
 from helpers import run_cli
+
 from simplex_dual.core.generators import icosphere, torus_grid, write_ply
 
 bpy = pytest.importorskip("bpy")
@@ -46,10 +46,10 @@ def test_images_are_real_renders(report):
 
 
 def test_colors_follow_the_distances_on_one_shared_scale(report):
-    from simplex_dual.core.colormap import SEQUENTIAL, _rgb, colormap, srgb_to_linear
-    from simplex_dual.blender.nearest import vertex_distances
     from simplex_dual.blender.file_io import imported_mesh
     from simplex_dual.blender.mesh_data import get_attribute, mesh_points, mesh_polygons
+    from simplex_dual.blender.nearest import vertex_distances
+    from simplex_dual.core.colormap import SEQUENTIAL, _rgb, colormap, srgb_to_linear
 
     folder, data = report
     entry = data["meshes"][0]

@@ -3,10 +3,17 @@
 import numpy as np
 import pytest
 
-from simplex_dual.core import (CENTER_OF_MASS, DualTopology, MeshError, simplex_points, to_simplex,
-                               to_triangles, triangulation_points)
+from simplex_dual.core import (
+    CENTER_OF_MASS,
+    DualTopology,
+    MeshError,
+    face_offsets_of_triangles,
+    simplex_points,
+    to_simplex,
+    to_triangles,
+    triangulation_points,
+)
 from simplex_dual.core.dual import face_groups, neighbour_means, triangle_sums
-from simplex_dual.core import face_offsets_of_triangles
 from simplex_dual.core.generators import icosphere, open_cap, torus_grid, two_components
 
 

@@ -3,13 +3,21 @@
 import numpy as np
 import pytest
 
-from simplex_dual.core import (DualTopology, bounding_box_diagonal, distance_summary, mesh_statistics,
-                               metro_samples, rebuild_points, sample_surface, simplex_geometry,
-                               to_simplex)
-from simplex_dual.core.simplex_geometry import height_from_angle
-from simplex_dual.core.measurement import fan_triangles
-from simplex_dual.core import face_offsets_of_triangles
+from simplex_dual.core import (
+    DualTopology,
+    bounding_box_diagonal,
+    distance_summary,
+    face_offsets_of_triangles,
+    mesh_statistics,
+    metro_samples,
+    rebuild_points,
+    sample_surface,
+    simplex_geometry,
+    to_simplex,
+)
 from simplex_dual.core.generators import icosphere, open_cap, torus_grid, two_components
+from simplex_dual.core.measurement import fan_triangles
+from simplex_dual.core.simplex_geometry import height_from_angle
 
 
 @pytest.mark.parametrize("mesh", [icosphere(3), torus_grid(20, 9), open_cap()], ids=["sphere", "torus", "cap"])

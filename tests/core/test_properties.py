@@ -5,8 +5,7 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from simplex_dual.core import MeshError, mesh_statistics, to_simplex, to_triangles
-from simplex_dual.core import face_offsets_of_triangles
+from simplex_dual.core import MeshError, face_offsets_of_triangles, mesh_statistics, to_simplex, to_triangles
 from simplex_dual.core.generators import icosphere, torus_grid
 
 

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from simplex_dual.core import MeshError, to_simplex, to_triangles
-from simplex_dual.core.topology import face_offsets_of_triangles, half_edges
 from simplex_dual.core.generators import icosphere, open_cap, torus_grid, two_components
+from simplex_dual.core.topology import face_offsets_of_triangles, half_edges
 
 
 def corner_edges(corner_verts, offsets, n, seed=0):

@@ -6,8 +6,8 @@ they start passing, so the record stays true.
 
 import numpy as np
 import pytest
-
 from helpers import shared_mesh
+
 from simplex_dual.core import face_offsets_of_triangles
 from simplex_dual.core.paper import TABLE_1, paper_gains
 
