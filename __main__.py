@@ -2,9 +2,14 @@
 
 import sys
 
-import bpy  # noqa: F401  (the bpy module must be importable: pip install bpy)
-
-from .batch.cli import main
-
 if __name__ == "__main__":
+    try:
+        import bpy  # noqa: F401  (the batch command runs on Blender's Python module)
+    except ImportError:
+        print(f"simplex_dual: error: this Python ({sys.executable}) has no bpy module; run the venv's Python "
+              "(.venv/bin/python -m simplex_dual, made by `make demo`) or Blender "
+              "(blender --background --command simplex_dual)", file=sys.stderr)
+        sys.exit(1)
+    from .batch.cli import main
+
     sys.exit(main(sys.argv[1:]))

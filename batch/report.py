@@ -18,7 +18,7 @@ from ..blender.conversion import CONVERTERS, TO_SIMPLEX, TO_TRIANGLES
 from ..blender.file_io import imported_mesh, read_mesh_arrays, write_mesh, write_text
 from ..blender.mesh_data import mesh_points, mesh_polygons, new_mesh, triangulated_polygons
 from ..blender.nearest import surface_distance
-from ..blender.render import render_colored
+from ..blender.render import ColorScale, render_colored
 from ..core import DEFAULT_W, colormap, cycle_errors
 from .plots import line_plot_svg
 from .progress import Progress, core_method
@@ -86,13 +86,18 @@ def mesh_report(path, folder, methods, cycles, say):
     every = np.concatenate([e["_vertex_distances"][used] for e in entry["methods"].values()])
     top = float(np.percentile(every, 99.0)) or float(every.max()) or 1.0
     diagonal = next(iter(entry["methods"].values()))["distance"]["diagonal"]
-    entry["color_scale"] = {"min": 0.0, "max": top, "max_ratio": top / diagonal, "map": "viridis-like",
-                             "clipped_above": "99th percentile of the vertex distances of all methods"}
+    entry["color_scale"] = {"min": 0.0, "max": top, "max_ratio": top / diagonal, "max_percent": 100.0 * top / diagonal,
+                            "map": "viridis-like",
+                            "clipped_above": "99th percentile of the vertex distances of all methods"}
+    scale = ColorScale(0.0, 100.0 * top / diagonal, "%", "distance to the result, % of the bounding-box diagonal")
     for method, data in entry["methods"].items():
-        image = f"{method}.png"
         rgba = colormap(data.pop("_vertex_distances"), 0.0, top)
-        render_colored(points, triangles, rgba, os.path.join(folder, image))
-        data["image"] = image
+        data["images"] = []
+        for side, suffix in ((1, ""), (-1, "-back")):  # the same two views for every method
+            image = f"{method}{suffix}.png"
+            render_colored(points, triangles, rgba, os.path.join(folder, image), scale, side)
+            data["images"].append(image)
+        data["image"] = data["images"][0]
         data["colored_mesh"] = write_colored(points, cv, offsets, rgba, os.path.join(folder, f"{method}-colored.ply"))
         say(f"{stem}: {method} rendered")
     if cycles:

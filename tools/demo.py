@@ -18,10 +18,20 @@ from simplex_dual.blender.file_io import write_mesh
 
 
 def run(*args):
-    print("$ python -m simplex_dual " + " ".join(shlex.quote(str(a)) for a in args), flush=True)
-    status = main([str(a) for a in args])
+    """Run the batch command in this process, first echoing it as a command that works when pasted
+    anywhere: this interpreter (the venv's, which has bpy and the package) and absolute paths."""
+    words = [absolute(str(a)) for a in args]
+    print("$ " + " ".join(shlex.quote(w) for w in [sys.executable, "-m", "simplex_dual", *words]), flush=True)
+    status = main(words)
     if status:
         sys.exit(status)
+
+
+def absolute(word):
+    """A path made absolute (a trailing / kept: it asks for a folder); options and numbers as they are."""
+    if os.path.sep not in word:
+        return word
+    return os.path.abspath(word) + (os.path.sep if word.endswith(os.path.sep) else "")
 
 
 def built_in_meshes(folder):
