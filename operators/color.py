@@ -1,15 +1,67 @@
 """Color a mesh by a per-vertex quantity, show it, and overlay original and result (paper Figs. 8-9)."""
 
 import bpy
+import numpy as np
 from bpy.props import EnumProperty
+from mathutils import Matrix
 
 from ..blender.coloring import FIELDS, KIND, LABEL, attribute_name, field_values, write_colors
-from ..core import MeshError, finite_range, symmetric_range
-from .options import CORE_METHOD, ActiveMeshInObjectMode
+from ..blender.mesh_data import mesh_points, mesh_polygons
+from ..blender.nearest import distance_query
+from ..blender.source_link import source_of
+from ..core import MeshError, finite_range, round_trip_of_arrays, symmetric_range
+from .options import CORE_METHOD, ActiveMeshInObjectMode, JobOperator, refuse
+
+QUERY_CHUNK = 4096  # points per BVH query between progress reports: 20-40 ms (5-10 us a point), so Esc answers soon
 
 
-class OBJECT_OT_simplex_dual_color_by(ActiveMeshInObjectMode, bpy.types.Operator):
-    """Color the active mesh by a per-vertex quantity (a color attribute, with its range in the panel)"""
+def distance_target(obj, reference):
+    """What the Distance colors of ``obj`` measure to, read from Blender (main thread):
+    ``reference`` as (points in ``obj``'s frame, corner_verts, face_offsets), or None for
+    the round trip of ``obj`` itself. The same surface :func:`..blender.coloring.field_values` uses."""
+    if reference is None:
+        return None
+    points, corner_verts, offsets = mesh_points(reference.data), *mesh_polygons(reference.data)
+    to_local = obj.matrix_world.inverted() @ reference.matrix_world
+    rotation, translation = np.array(to_local.to_3x3()), np.array(to_local.translation)
+    return points @ rotation.T + translation, corner_verts, offsets
+
+
+def chunked_query(query, report, fraction, text):
+    """``query`` ((s, 3) points -> (s,) nearest-point distances) asked QUERY_CHUNK points at a
+    time, with ``report(fraction(done, total), text)`` after each chunk (which may cancel)."""
+
+    def distances(points):
+        out = np.empty(len(points))
+        for start in range(0, len(points), QUERY_CHUNK):
+            stop = min(start + QUERY_CHUNK, len(points))
+            out[start:stop] = query(points[start:stop])
+            report(fraction(stop, len(points)), f"{text}, {stop:,} of {len(points):,}")
+        return out
+
+    return distances
+
+
+def distance_work(points, corner_verts, face_offsets, target, method, w):
+    """The work of the Distance colors on arrays (a :class:`.options.Job`'s ``work``): the (n,)
+    distance of each of (n, 3) ``points`` to ``target`` (see :func:`distance_target`), or to
+    the round trip of the mesh when ``target`` is None."""
+
+    def work(report):
+        surface = target
+        if surface is None:
+            report(0.0, "Converting to the dual mesh and back")
+            surface = round_trip_of_arrays(points, corner_verts, face_offsets, method, w)[1]
+        report(0.1, "Building the search tree")
+        query = chunked_query(distance_query(surface), report, lambda done, total: 0.1 + 0.9 * done / total,
+                              "Measuring vertex distances")
+        return query(points)
+
+    return work
+
+
+class OBJECT_OT_simplex_dual_color_by(ActiveMeshInObjectMode, JobOperator, bpy.types.Operator):
+    """Color the active mesh by a per-vertex quantity (a color attribute; the panel shows its range)"""
 
     bl_idname = "object.simplex_dual_color_by"
     bl_label = "Color By"
@@ -17,21 +69,35 @@ class OBJECT_OT_simplex_dual_color_by(ActiveMeshInObjectMode, bpy.types.Operator
 
     field: EnumProperty(name="Quantity", items=[item[:3] for item in FIELDS], default="DISTANCE")
 
-    def execute(self, context):
+    @classmethod
+    def description(cls, context, properties):
+        return next(tooltip for key, _, tooltip, _ in FIELDS if key == properties.field)
+
+    def prepare(self, context):
         obj = context.active_object
         settings = context.scene.simplex_dual
         reference = settings.reference if settings.reference is not obj else None
-        try:
-            values = field_values(obj, self.field, reference, CORE_METHOD[settings.method], settings.w)
-        except MeshError as error:
-            self.report({"ERROR"}, f"{obj.name}: {error}.")
-            return {"CANCELLED"}
+        method = CORE_METHOD[settings.method]
+        self.subject, self.colored = obj.name, obj
+        if self.field != "DISTANCE":  # numpy throughout, well under a second: computed here
+            try:
+                values = field_values(obj, self.field, reference, method, settings.w)
+            except MeshError as error:
+                self.report({"ERROR"}, f"{obj.name}: {error}.")
+                return None
+            return lambda report: values
+        points, (corner_verts, offsets) = mesh_points(obj.data), mesh_polygons(obj.data)
+        return distance_work(points, corner_verts, offsets, distance_target(obj, reference), method, settings.w)
+
+    def finish(self, context, values):
+        obj, settings = self.colored, context.scene.simplex_dual
         kind = KIND[self.field]
         lo, hi = symmetric_range(values) if kind == "diverging" else finite_range(values)
         if self.field == "DISTANCE":
             lo = 0.0
         write_colors(obj.data, attribute_name(self.field), values, lo, hi, kind)
-        settings.legend_object, settings.legend_field = obj.name, LABEL[self.field]
+        settings.legend_target, settings.legend_object = obj, obj.name
+        settings.legend_field = LABEL[self.field]
         settings.legend_min, settings.legend_max = lo, hi
         self.report({"INFO"}, f"{obj.name}: {LABEL[self.field]} from {lo:.6g} to {hi:.6g}")
         return {"FINISHED"}
@@ -52,14 +118,22 @@ class VIEW3D_OT_simplex_dual_show_colors(bpy.types.Operator):
     bl_label = "Show Colors"
 
     def execute(self, context):
-        for shading in view3d_shadings(context):
+        shadings = view3d_shadings(context)
+        if not shadings:
+            self.report({"WARNING"}, "No 3D Viewport is open to show the colors in")
+            return {"CANCELLED"}
+        for shading in shadings:
             shading.type = "SOLID"
             shading.color_type = "VERTEX"  # shown as "Attribute" in the UI
         return {"FINISHED"}
 
 
+SOURCE_COLOR = (0.15, 0.2, 0.35, 1.0)  # dark blue: the original, seen through the result's wireframe
+RESULT_COLOR = (0.95, 0.75, 0.45, 1.0)
+
+
 class OBJECT_OT_simplex_dual_overlay(bpy.types.Operator):
-    """Put the active result on top of its source: source dark, result light and in wireframe"""
+    """Show the active result on top of its source (source dark, result light with wireframe), or end that"""
 
     bl_idname = "object.simplex_dual_overlay"
     bl_label = "Overlay Original"
@@ -68,19 +142,36 @@ class OBJECT_OT_simplex_dual_overlay(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         obj = context.active_object
-        return obj is not None and obj.get("simplex_dual_source") in bpy.data.objects
+        if obj is None or obj.type != "MESH":
+            return refuse(cls, "Select a mesh made by To Simplex Mesh or To Triangulation")
+        if source_of(obj) is None:
+            if obj.get("simplex_dual_source") is None:
+                return refuse(cls, f"{obj.name} was not made by To Simplex Mesh or To Triangulation")
+            return refuse(cls, f"The source of {obj.name} no longer exists")
+        return True
 
     def execute(self, context):
         result = context.active_object
-        source = bpy.data.objects[result["simplex_dual_source"]]
+        source, link = source_of(result), result.simplex_dual
+        shadings = view3d_shadings(context)
+        if link.overlay:
+            result.matrix_world = Matrix([link.saved_matrix[4 * row:4 * row + 4] for row in range(4)])
+            result.color, result.show_wire, source.color = link.saved_color, link.saved_show_wire, link.saved_source_color
+            for shading in shadings:
+                shading.type, shading.color_type = link.saved_shading_type, link.saved_color_type
+            link.overlay = False
+            self.report({"INFO"}, f"{result.name} no longer overlays {source.name}")
+            return {"FINISHED"}
+        link.saved_matrix = [value for row in result.matrix_world for value in row]
+        link.saved_color, link.saved_show_wire, link.saved_source_color = result.color, result.show_wire, source.color
+        if shadings:
+            link.saved_shading_type, link.saved_color_type = shadings[0].type, shadings[0].color_type
         result.matrix_world = source.matrix_world.copy()
-        source.color = (0.15, 0.2, 0.35, 1.0)
-        result.color = (0.95, 0.75, 0.45, 1.0)
-        result.show_wire = True
-        for shading in view3d_shadings(context):
-            shading.type = "SOLID"
-            shading.color_type = "OBJECT"
-        self.report({"INFO"}, f"{result.name} over {source.name}")
+        source.color, result.color, result.show_wire = SOURCE_COLOR, RESULT_COLOR, True
+        for shading in shadings:
+            shading.type, shading.color_type = "SOLID", "OBJECT"
+        link.overlay = True
+        self.report({"INFO"}, f"{result.name} overlays {source.name}")
         return {"FINISHED"}
 
 

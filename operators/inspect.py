@@ -6,8 +6,8 @@ from ..blender.mesh_data import mesh_points, mesh_polygons
 from ..blender.nearest import surface_distance
 from ..blender.problems import remember_indices
 from ..blender.statistics import statistics_of
-from ..core import MeshError, round_trip_of_arrays
-from .options import CORE_METHOD, ActiveMeshInObjectMode
+from ..core import round_trip_of_arrays
+from .options import CORE_METHOD, ActiveMeshInObjectMode, JobOperator
 
 
 class OBJECT_OT_simplex_dual_select_non_manifold(ActiveMeshInObjectMode, bpy.types.Operator):
@@ -30,28 +30,45 @@ class OBJECT_OT_simplex_dual_select_non_manifold(ActiveMeshInObjectMode, bpy.typ
         return bpy.ops.mesh.simplex_dual_select_problems()
 
 
-class OBJECT_OT_simplex_dual_round_trip(ActiveMeshInObjectMode, bpy.types.Operator):
-    """Convert the active mesh to its dual and back, and measure the distance to the original"""
+def round_trip_work(points, corner_verts, face_offsets, method, w):
+    """The work of the round-trip check on arrays (a :class:`.options.Job`'s ``work``):
+    returns the summary of :func:`..blender.nearest.surface_distance` (ratios of the bounding-box
+    diagonal) from the mesh to its round trip, reporting progress as the samples are measured."""
+
+    def work(report):
+        report(0.0, "Converting to the dual mesh and back")
+        original, back = round_trip_of_arrays(points, corner_verts, face_offsets, method, w)
+        report(0.1, "Sampling the surface")
+
+        def measured(done, total):
+            report(0.1 + 0.9 * done / max(total, 1), f"Measuring distances, {done:,} of {total:,} samples")
+
+        return surface_distance(original, back, progress=measured)
+
+    return work
+
+
+class OBJECT_OT_simplex_dual_round_trip(ActiveMeshInObjectMode, JobOperator, bpy.types.Operator):
+    """Convert the active mesh to its dual and back and measure how far its surface moved (Esc cancels)"""
 
     bl_idname = "object.simplex_dual_round_trip"
     bl_label = "Round Trip Check"
 
-    def execute(self, context):
+    def prepare(self, context):
         obj = context.active_object
         settings = context.scene.simplex_dual
+        self.subject, self.checked = obj.name, obj
         points, corner_verts, offsets = mesh_points(obj.data), *mesh_polygons(obj.data)
-        try:
-            original, back = round_trip_of_arrays(points, corner_verts, offsets,
-                                                  CORE_METHOD[settings.method], settings.w)
-        except MeshError as error:
-            self.report({"ERROR"}, f"{obj.name}: {error}.")
-            return {"CANCELLED"}
-        summary = surface_distance(original, back)
-        settings.check_object = obj.name
+        return round_trip_work(points, corner_verts, offsets, CORE_METHOD[settings.method], settings.w)
+
+    def finish(self, context, summary):
+        settings = context.scene.simplex_dual
+        settings.check_target = self.checked
+        settings.check_object = self.subject
         settings.check_max, settings.check_mean, settings.check_rms = (
             100 * summary["max"], 100 * summary["mean"], 100 * summary["rms"])
         settings.check_samples = summary["samples"]
-        self.report({"INFO"}, f"{obj.name}: max {settings.check_max:.4f} %, mean {settings.check_mean:.4f} %, "
+        self.report({"INFO"}, f"{self.subject}: max {settings.check_max:.4f} %, mean {settings.check_mean:.4f} %, "
                               f"RMS {settings.check_rms:.4f} % of the bounding-box diagonal")
         return {"FINISHED"}
 

@@ -3,6 +3,7 @@
 import bpy
 
 from ..blender.problems import problem_of, select_elements
+from .options import refuse
 
 
 class MESH_OT_simplex_dual_select_problems(bpy.types.Operator):
@@ -14,7 +15,12 @@ class MESH_OT_simplex_dual_select_problems(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return problem_of(context.active_object) is not None
+        obj = context.active_object
+        if obj is None or obj.type != "MESH":
+            return refuse(cls, "Select the mesh object whose conversion failed")
+        if problem_of(obj) is None:
+            return refuse(cls, f"Nothing to select: no conversion of {obj.name} has failed on particular elements")
+        return True
 
     def execute(self, context):
         obj = context.active_object

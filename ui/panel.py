@@ -1,88 +1,131 @@
-"""View3D ▸ Sidebar ▸ Simplex: what the active mesh is, conversions, round-trip check."""
+"""View3D ▸ Sidebar ▸ Simplex: what the active mesh is, and three sub-panels: Conversion,
+Inspection (statistics, round-trip check) and Colors.
+
+Drawing only looks up statistics (:func:`..blender.statistics.statistics_of` computes them
+on the first draw after a change of the mesh, then answers from its cache); the handlers
+registered here keep the caches honest across edits and file loads.
+"""
 
 import bpy
 
 from ..blender import problems, statistics
 from ..blender.coloring import FIELDS
 from ..blender.problems import problem_of
-from ..blender.statistics import forget_changed, statistics_of
+from ..blender.source_link import source_of
+from ..blender.statistics import statistics_of
 from ..operators.options import CONVERSION_OPTION_NAMES, draw_convert_options
 
 KIND_LABEL = {"triangulation": "Triangulation", "simplex": "Simplex Mesh", "other": "Neither"}
+HANDLERS = (  # (bpy.app.handlers list name, persistent handler)
+    ("depsgraph_update_post", statistics.note_changes),
+    ("load_post", statistics.forget_on_load),
+    ("load_post", problems.forget_on_load),
+)
 
 
-class VIEW3D_PT_simplex_dual(bpy.types.Panel):
+def active_mesh(context):
+    obj = context.active_object
+    return obj if obj is not None and obj.type == "MESH" else None
+
+
+class SimplexDualPanel:
     bl_space_type = "VIEW_3D"
     bl_region_type = "UI"
     bl_category = "Simplex"
+
+
+class VIEW3D_PT_simplex_dual(SimplexDualPanel, bpy.types.Panel):
     bl_label = "Simplex Dual"
 
     def draw(self, context):
         layout = self.layout
-        obj = context.active_object
-        settings = context.scene.simplex_dual
-        if obj is None or obj.type != "MESH":
-            layout.label(text="Select a mesh object", icon="INFO")
-            return
-        if context.mode != "OBJECT":
-            layout.label(text="Switch to Object Mode to analyze", icon="INFO")
+        obj = active_mesh(context)
+        if obj is None:
+            layout.label(text="Select a Mesh Object", icon="INFO")
+        elif context.mode != "OBJECT":
+            layout.label(text=f"{obj.name}: Switch to Object Mode to Inspect", icon="INFO")
         else:
-            draw_statistics(layout, obj, statistics_of(obj))
-        box = layout.box()
-        box.label(text="Convert")
-        draw_convert_options(box.column(), settings)
-        row = box.row(align=True)
+            stats = statistics_of(obj)
+            layout.label(text=f"{obj.name}: {KIND_LABEL[stats['kind']]}", icon="MESH_DATA")
+            for line in wrap(stats["why"], 48):
+                layout.label(text=line)
+
+
+class SimplexDualSubPanel(SimplexDualPanel):
+    bl_parent_id = "VIEW3D_PT_simplex_dual"
+
+    @classmethod
+    def poll(cls, context):
+        return active_mesh(context) is not None
+
+
+class VIEW3D_PT_simplex_dual_conversion(SimplexDualSubPanel, bpy.types.Panel):
+    bl_label = "Conversion"
+
+    def draw(self, context):
+        layout, obj = self.layout, context.active_object
+        settings = context.scene.simplex_dual
+        draw_convert_options(layout.column(), settings)
+        row = layout.row(align=True)
         for idname in ("object.to_simplex_mesh", "object.to_triangulation"):
             op = row.operator(idname)
             for name in CONVERSION_OPTION_NAMES:
                 setattr(op, name, getattr(settings, name))
         if problem_of(obj):
-            box.operator("mesh.simplex_dual_select_problems", icon="RESTRICT_SELECT_OFF")
-        draw_coloring(layout, obj, settings)
-        box = layout.box()
-        box.operator("object.simplex_dual_round_trip", icon="FILE_REFRESH")
-        if settings.check_object == obj.name:
-            col = box.column(align=True)
-            col.label(text="Distance to original (% of bbox diagonal)")
-            col.label(text=f"max {settings.check_max:.4f}   mean {settings.check_mean:.4f}   "
+            layout.operator("mesh.simplex_dual_select_problems", icon="RESTRICT_SELECT_OFF")
+
+
+class VIEW3D_PT_simplex_dual_inspection(SimplexDualSubPanel, bpy.types.Panel):
+    bl_label = "Inspection"
+
+    def draw(self, context):
+        layout, obj = self.layout, context.active_object
+        settings = context.scene.simplex_dual
+        if context.mode == "OBJECT":
+            draw_statistics(layout, statistics_of(obj))
+        layout.operator("object.simplex_dual_round_trip", icon="FILE_REFRESH")
+        if settings.check_target == obj:
+            col = layout.column(align=True)
+            col.label(text="Distance to Original (% of Bounding Box Diagonal)")
+            col.label(text=f"Max {settings.check_max:.4f}   Mean {settings.check_mean:.4f}   "
                            f"RMS {settings.check_rms:.4f}")
 
 
-def draw_coloring(layout, obj, settings):
-    box = layout.box()
-    box.label(text="Color by")
-    grid = box.grid_flow(columns=2, even_columns=True, align=True)
-    for key, label, _, _ in FIELDS:
-        grid.operator("object.simplex_dual_color_by", text=label).field = key
-    box.prop(settings, "reference")
-    if settings.legend_object == obj.name:
-        box.label(text=f"{settings.legend_field}: {settings.legend_min:.4g} … {settings.legend_max:.4g}",
-                  icon="COLOR")
-    row = box.row(align=True)
-    row.operator("view3d.simplex_dual_show_colors", icon="SHADING_SOLID")
-    row.operator("object.simplex_dual_overlay", icon="OVERLAY")
+class VIEW3D_PT_simplex_dual_colors(SimplexDualSubPanel, bpy.types.Panel):
+    bl_label = "Colors"
+
+    def draw(self, context):
+        layout, obj = self.layout, context.active_object
+        settings = context.scene.simplex_dual
+        layout.label(text="Color By")
+        grid = layout.grid_flow(columns=2, even_columns=True, align=True)
+        for key, label, _, _ in FIELDS:
+            grid.operator("object.simplex_dual_color_by", text=label).field = key
+        layout.prop(settings, "reference")
+        if settings.legend_target == obj:
+            layout.label(text=f"{settings.legend_field}: {settings.legend_min:.4g} … {settings.legend_max:.4g}",
+                         icon="COLOR")
+        row = layout.row(align=True)
+        row.operator("view3d.simplex_dual_show_colors", icon="SHADING_SOLID")
+        overlay = source_of(obj) is not None and obj.simplex_dual.overlay
+        row.operator("object.simplex_dual_overlay", icon="OVERLAY", depress=overlay)
 
 
-def draw_statistics(layout, obj, stats):
-    box = layout.box()
-    kind = KIND_LABEL[stats["kind"]]
-    box.label(text=f"{obj.name}: {kind}", icon="MESH_DATA")
-    if stats["why"]:
-        for line in wrap(stats["why"], 48):
-            box.label(text=line)
-    grid = box.grid_flow(columns=2, even_columns=True, align=True)
-    genus = "–" if stats["genus"] is None else str(stats["genus"])
-    euler = "–" if stats["euler"] is None else str(stats["euler"])
-    for label, value in (("Vertices", stats["vertices"]), ("Edges", stats["edges"]), ("Faces", stats["faces"]),
-                         ("Components", stats["components"]), ("Boundary loops", stats["boundary_loops"]),
-                         ("Genus", genus), ("Euler", euler),
-                         ("Non-manifold edges", stats["non_manifold_edges"]),
-                         ("Non-manifold vertices", stats["non_manifold_vertices"]),
-                         ("Loose vertices", stats["loose_vertices"])):
+STATISTICS_ROWS = (("Vertices", "vertices"), ("Edges", "edges"), ("Faces", "faces"),
+                   ("Components", "components"), ("Boundary Loops", "boundary_loops"),
+                   ("Genus", "genus"), ("Euler Characteristic", "euler"),
+                   ("Non-Manifold Edges", "non_manifold_edges"),
+                   ("Non-Manifold Vertices", "non_manifold_vertices"),
+                   ("Loose Vertices", "loose_vertices"))
+
+
+def draw_statistics(layout, stats):
+    grid = layout.grid_flow(columns=2, even_columns=True, align=True)
+    for label, key in STATISTICS_ROWS:
         grid.label(text=label)
-        grid.label(text=str(value))
+        grid.label(text="–" if stats[key] is None else str(stats[key]))
     if stats["problem_edges"].size or stats["problem_vertices"].size:
-        box.operator("object.simplex_dual_select_non_manifold", icon="RESTRICT_SELECT_OFF")
+        layout.operator("object.simplex_dual_select_non_manifold", icon="RESTRICT_SELECT_OFF")
 
 
 def wrap(text, width):
@@ -96,18 +139,24 @@ def wrap(text, width):
     return lines + ([line] if line else [])
 
 
-CLASSES = (VIEW3D_PT_simplex_dual,)
+CLASSES = (VIEW3D_PT_simplex_dual, VIEW3D_PT_simplex_dual_conversion, VIEW3D_PT_simplex_dual_inspection,
+           VIEW3D_PT_simplex_dual_colors)
 
 
 def register():
     for cls in CLASSES:
         bpy.utils.register_class(cls)
-    bpy.app.handlers.depsgraph_update_post.append(forget_changed)
+    for name, handler in HANDLERS:
+        handlers = getattr(bpy.app.handlers, name)
+        if handler not in handlers:
+            handlers.append(handler)
 
 
 def unregister():
-    if forget_changed in bpy.app.handlers.depsgraph_update_post:
-        bpy.app.handlers.depsgraph_update_post.remove(forget_changed)
+    for name, handler in HANDLERS:
+        handlers = getattr(bpy.app.handlers, name)
+        if handler in handlers:
+            handlers.remove(handler)
     for cls in reversed(CLASSES):
         bpy.utils.unregister_class(cls)
     statistics.forget_all()
