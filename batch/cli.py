@@ -4,8 +4,17 @@
     python -m simplex_dual <command> …                         (bpy module)
 
 Exit status: 0 success, 2 usage error, 1 input or processing error, reported as one
-line ``simplex_dual: error: …`` on stderr. Nothing is written before the inputs are
-validated, outputs are renamed into place, inputs are never overwritten.
+line ``simplex_dual: error: FILE: problem`` on stderr. Nothing is written before the inputs
+are validated, outputs are renamed into place with the umask's permissions, inputs are
+never overwritten (an output that resolves to an input, through a symlink or a hard link,
+is refused).
+
+Reading is exact or refused (see core.mesh_files); ``--repair`` (to-simplex, to-triangles,
+cycle, report, inspect) runs core.repair first and says what it changed.
+
+Output folders, one rule for every command: the output named by ``-o`` is created, a file
+or a folder (``-o DIR/`` for conversions, the report folder); the folder it goes in must
+exist. ``--json FILE`` likewise needs its folder.
 """
 
 import argparse
@@ -18,11 +27,31 @@ import bpy
 import numpy as np
 
 from ..blender.conversion import CONVERTERS, TO_SIMPLEX, TO_TRIANGLES
-from ..blender.file_io import (FORMATS, FileError, check_writable, extension_of, imported_mesh, read_mesh_arrays,
-                               write_mesh, write_text)
+from ..blender.file_io import (
+    FORMATS,
+    FileError,
+    check_readable,
+    check_writable,
+    imported_mesh,
+    read_mesh_arrays,
+    same_file,
+    write_mesh,
+    write_text,
+)
 from ..blender.nearest import surface_distance
-from ..core import (DEFAULT_W, METHODS, METRO, SAMPLINGS, DualTopology, MeshError, cycle_errors, mesh_statistics,
-                    simplex_geometry)
+from ..core import (
+    DEFAULT_W,
+    METHODS,
+    METRO,
+    SAMPLINGS,
+    DualTopology,
+    MeshError,
+    bounding_box_diagonal,
+    cycle_errors,
+    mesh_statistics,
+    simplex_geometry,
+)
+from ..core.mesh_files import degenerate_faces, duplicate_faces
 from .progress import Progress, cli_method, core_method
 
 PROG = "simplex_dual"
@@ -43,6 +72,13 @@ def build_parser():
                     "keeping the shape (Galdames & Jaillet 2010), and measure what a conversion costs.")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=Parser)
 
+    def repair_option(p):
+        p.add_argument("--repair", action="store_true",
+                       help="repair the input first (never done otherwise): remove degenerate and duplicate "
+                       "faces, orient each component consistently, split non-manifold vertices (one copy per "
+                       "fan), drop loose vertices; every change is reported. Elements keep the input's order, "
+                       "less the removed ones; vertex copies come after the other vertices")
+
     def method_options(p):
         p.add_argument("--method", choices=CLI_METHODS, default=CLI_METHODS[0],
                        help="where dual vertices go (default: tangent-planes)")
@@ -55,8 +91,9 @@ def build_parser():
                                 f"Files: {', '.join(FORMATS)}. Output vertex i is dual element i.")
         p.add_argument("inputs", nargs="+", metavar="IN")
         p.add_argument("-o", "--output", required=True, metavar="OUT",
-                       help="output file, or a folder (ending in /) for several inputs")
+                       help="output file, or a folder (ending in /, created if missing) for several inputs")
         p.add_argument("--object", metavar="NAME", help="object to read from a .blend input")
+        repair_option(p)
         method_options(p)
 
     p = commands.add_parser("cycle", help="run the paper's chain TM1 -> SM1 -> TM2 -> … (Figure 6)",
@@ -68,6 +105,7 @@ def build_parser():
     p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-' for stdout)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.add_argument("--object", metavar="NAME")
+    repair_option(p)
     method_options(p)
 
     p = commands.add_parser("compare", help="surface distance from A to B (the paper's Table 1 measure)",
@@ -93,6 +131,7 @@ def build_parser():
                    help="comma-separated methods (default: tangent-planes,center-of-mass)")
     p.add_argument("--cycles", type=int, default=150, metavar="N", help="cycles for the error curves (0: none)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    repair_option(p)
 
     p = commands.add_parser("inspect", help="what a mesh is: kind, counts, genus, boundary, simplex angles",
                             description="Describe a mesh: kind (triangulation, simplex, other), counts, "
@@ -100,6 +139,7 @@ def build_parser():
     p.add_argument("input", metavar="IN")
     p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-' for stdout)")
     p.add_argument("--object", metavar="NAME")
+    repair_option(p)
     return parser
 
 
@@ -128,8 +168,17 @@ class InputError(Exception):
     """An input or output problem found while planning, before any work."""
 
 
-def about(path, error):
-    return InputError(f"{path}: {error}")
+REPAIRS = {"non_manifold_vertices": "splits them", "duplicate_faces": "removes them",
+           "degenerate_faces": "removes them", "inconsistent_orientation": "reorients the faces",
+           "non_manifold_edges": "opens them where their faces meet nowhere else"}
+
+
+def about(path, error, repairable=False):
+    """InputError 'PATH: problem', with the --repair hint where a repair would change the problem."""
+    hint = ""
+    if repairable and isinstance(error, MeshError) and error.kind in REPAIRS:
+        hint = f"; --repair {REPAIRS[error.kind]}"
+    return InputError(f"{path}: {error}{hint}")
 
 
 def check_method(args):
@@ -137,15 +186,50 @@ def check_method(args):
         raise UsageError(f"--w must be a finite number >= 0, got {args.w}")
 
 
+def check_inputs(paths):
+    """Refuse a missing, unreadable, folder or unknown-type input before anything else."""
+    for path in paths:
+        try:
+            check_readable(path)
+        except FileError as error:
+            raise about(path, error) from None
+
+
+def refuse_input_targets(targets, inputs):
+    """Refuse an output that is one of the inputs (symlinks and hard links resolved)."""
+    for target, shown in targets:
+        for path in inputs:
+            if same_file(target, path):
+                raise InputError(f"{shown}: the output path is an input ({path}); refusing to overwrite it")
+
+
+def check_folder_target(folder, shown):
+    """An output folder: it exists as a folder, or can be created in a folder that exists."""
+    if os.path.isdir(folder):
+        if not os.access(folder, os.W_OK):
+            raise InputError(f"{shown}: the output folder is not writable")
+        return
+    if os.path.exists(folder):
+        raise InputError(f"{shown}: it exists and is not a folder")
+    parent = os.path.dirname(os.path.abspath(folder))
+    if not os.path.isdir(parent):
+        raise InputError(f"{shown}: the folder it would go in ({parent}) does not exist")
+
+
 def plan_conversions(args, direction):
     """[(input, output)] for a conversion command, validated before anything is written."""
-    folder_mode = len(args.inputs) > 1 or args.output.endswith(("/", os.sep)) or os.path.isdir(args.output)
+    output = args.output
+    folder_mode = output.endswith(("/", os.sep)) or os.path.isdir(output)
+    if len(args.inputs) > 1 and not folder_mode:
+        raise UsageError(f"-o {output}: several inputs need an output folder (an existing folder, or a name "
+                         f"ending in /)")
     triangles_out = direction == TO_TRIANGLES
     inputs = [os.path.abspath(p) for p in args.inputs]
+    if len(inputs) == 1:  # several inputs: each one's problem is reported as it comes, the rest go on
+        check_inputs(args.inputs)
     if folder_mode:
-        folder = os.path.abspath(args.output)
-        if not os.path.isdir(folder):
-            raise InputError(f"{args.output}: the output folder does not exist")
+        folder = os.path.abspath(output)
+        check_folder_target(folder, output)
         plan = []
         for path in inputs:
             stem, ext = os.path.splitext(os.path.basename(path))
@@ -155,17 +239,20 @@ def plan_conversions(args, direction):
             plan.append((path, os.path.join(folder, stem + (ext if ext in FORMATS else ".ply"))))
     else:
         try:
-            check_writable(args.output, triangles_only=triangles_out)
+            check_writable(output, triangles_only=triangles_out)
         except FileError as error:
-            raise about(args.output, error) from None
-        plan = [(inputs[0], os.path.abspath(args.output))]
-    outputs = [out for _, out in plan]
-    for out in outputs:
-        if out in inputs:
-            raise InputError(f"{out}: the output path is an input; refusing to overwrite it")
-        if outputs.count(out) > 1:
+            raise about(output, error) from None
+        plan = [(inputs[0], os.path.abspath(output))]
+    refuse_input_targets([(out, out) for _, out in plan], inputs)
+    outputs = [os.path.realpath(out) for _, out in plan]
+    for (_, out), real in zip(plan, outputs):
+        if outputs.count(real) > 1:
             raise InputError(f"{out}: several inputs would be written to this one output")
     return plan
+
+
+def listed(names, limit=5):
+    return ", ".join(names[:limit]) + (f" and {len(names) - limit} more" if len(names) > limit else "")
 
 
 def convert_command(args):
@@ -173,71 +260,89 @@ def convert_command(args):
     direction = TO_SIMPLEX if args.command == "to-simplex" else TO_TRIANGLES
     plan = plan_conversions(args, direction)
     method = core_method(args.method)
+    inputs = [source for source, _ in plan]
     failed = 0
     for source, target in plan:
         try:
-            extension_of(source)
-            with imported_mesh(source, args.object) as mesh:
+            notes = []
+            with imported_mesh(source, args.object, repair=args.repair, notes=notes) as mesh:
                 name = os.path.splitext(os.path.basename(target))[0]
                 conversion = CONVERTERS[direction](mesh, name, method, args.w)
             try:
-                write_mesh(conversion.mesh, target, {"simplex_dual_source": source,
-                                                     "simplex_dual_method": method, "simplex_dual_w": args.w})
+                os.makedirs(os.path.dirname(target), exist_ok=True)  # -o DIR/: the output folder itself
+                left_out = write_mesh(conversion.mesh, target, {"simplex_dual_source": source,
+                                                                "simplex_dual_method": method,
+                                                                "simplex_dual_w": args.w}, protect=inputs)
             finally:
                 bpy.data.meshes.remove(conversion.mesh)
-            notes = f" ({', '.join(conversion.notes)})" if conversion.notes else ""
-            print(f"{source} -> {target}{notes}")
+            notes += conversion.notes + list(getattr(conversion, "warnings", []))
+            if left_out:
+                notes.append(f"{os.path.splitext(target)[1]} cannot hold the attributes {listed(left_out)}")
+            print(f"{source} -> {target}" + (f" ({'; '.join(notes)})" if notes else ""))
         except (FileError, MeshError) as error:
             if len(plan) == 1:
-                raise about(source, error) from None
-            print(f"{PROG}: error: {source}: {error}", file=sys.stderr)
+                raise about(source, error, not args.repair) from None
+            print(f"{PROG}: error: {about(source, error, not args.repair)}", file=sys.stderr)
             failed += 1
     return 1 if failed else 0
 
 
-def read_arrays(path, object_name=None, triangulate=False):
+def read_arrays(path, object_name=None, triangulate=False, repair=False, notes=None, strict=True):
     """:func:`file_io.read_mesh_arrays`, its errors naming the file."""
     try:
-        return read_mesh_arrays(path, object_name, triangulate)
+        return read_mesh_arrays(path, object_name, triangulate, repair=repair, notes=notes, strict=strict)
     except (FileError, MeshError) as error:
-        raise about(path, error) from None
+        raise about(path, error, not repair) from None
 
 
-def write_json(destination, data):
+def write_json(destination, data, inputs=()):
     text = json.dumps(data, indent=2) + "\n"
     if destination == "-":
         sys.stdout.write(text)
         return
-    if not os.path.isdir(os.path.dirname(os.path.abspath(destination))):
-        raise InputError(f"{destination}: the output folder does not exist")
-    write_text(destination, text)
+    try:
+        write_text(destination, text, protect=inputs)
+    except FileError as error:
+        raise about(destination, error) from None
 
 
 def check_json_target(args, inputs):
     if args.json and args.json != "-":
         target = os.path.abspath(args.json)
-        if target in [os.path.abspath(p) for p in inputs]:
-            raise InputError(f"{args.json}: the output path is an input; refusing to overwrite it")
-        if not os.path.isdir(os.path.dirname(target)):
-            raise InputError(f"{args.json}: the output folder does not exist")
+        refuse_input_targets([(target, args.json)], inputs)
+        if os.path.isdir(target):
+            raise InputError(f"{args.json}: it is a folder; give a file name")
+        folder = os.path.dirname(os.path.realpath(target))
+        if not os.path.isdir(folder):
+            raise InputError(f"{args.json}: the folder it would go in ({folder}) does not exist")
+
+
+def say_repairs(path, notes, quiet=False):
+    if notes and not quiet:
+        print(f"{path}: repaired ({'; '.join(notes)})", file=sys.stderr)
 
 
 def cycle_command(args):
     check_method(args)
     if args.cycles < 1:
         raise UsageError("--cycles must be at least 1")
+    check_inputs([args.input])
     check_json_target(args, [args.input])
-    V, _, _, F = read_arrays(args.input, args.object, triangulate=True)
+    notes = []
+    V, _, _, F = read_arrays(args.input, args.object, triangulate=True, repair=args.repair, notes=notes)
+    say_repairs(args.input, notes, args.quiet)
     quiet = args.quiet or args.cycles < 10
     progress = None if quiet else Progress(lambda line: print(line, file=sys.stderr, flush=True),
                                            os.path.basename(args.input))
     try:
         rows = cycle_errors(V, F, args.cycles, core_method(args.method), args.w, progress)
     except MeshError as error:
-        raise about(args.input, error) from None
+        raise about(args.input, error, not args.repair) from None
     data = {"method": args.method, "w": args.w, "input": args.input, "cycles": rows}
+    if args.repair:
+        data["repaired"] = notes
     if args.json:
-        write_json(args.json, data)
+        write_json(args.json, data, [args.input])
     else:
         print("cycle  triangulation_error  simplex_error")
         for row in rows:
@@ -245,14 +350,35 @@ def cycle_command(args):
     return 0
 
 
+def scale_exponent(*point_sets):
+    """k such that every coordinate / 2**k lies in [-1, 1]: scaling by a power of two is exact."""
+    largest = max((float(np.abs(p).max()) for p in point_sets if p.size), default=0.0)
+    return int(np.frexp(largest)[1]) if largest > 0 else 0
+
+
 def compare_command(args):
+    check_inputs([args.a, args.b])
     check_json_target(args, [args.a, args.b])
     A, B = read_arrays(args.a)[:3], read_arrays(args.b)[:3]
-    summary = surface_distance(A, B, n_samples=args.samples, sampling=args.sampling)
+    used = np.zeros(len(A[0]), dtype=bool)
+    used[A[1]] = True
+    try:
+        diagonal = bounding_box_diagonal(A[0][used])
+    except MeshError as error:
+        raise about(args.a, error) from None
+    if not diagonal > 0:
+        raise InputError(f"{args.a}: the mesh has zero size (its bounding-box diagonal is 0), so distances "
+                         f"relative to it are undefined")
+    # The nearest-point query works in float32: measure at a scale near 1 (2**-k is exact, so the
+    # ratios are those of the meshes as given) and report the true diagonal.
+    k = scale_exponent(A[0], B[0])
+    scaled = [(np.ldexp(points, -k), cv, offsets) for points, cv, offsets in (A, B)]
+    summary = surface_distance(*scaled, n_samples=args.samples, sampling=args.sampling)
     summary.pop("vertex_distances")
+    summary["diagonal"] = diagonal
     data = {"a": args.a, "b": args.b, **summary}
     if args.json:
-        write_json(args.json, data)
+        write_json(args.json, data, [args.a, args.b])
     else:
         print("  ".join(f"{key} {data[key]:.6g}" for key in ("min", "max", "mean", "rms")) +
               f"  (ratios of A's bounding-box diagonal {data['diagonal']:.6g}; {data['samples']} "
@@ -275,10 +401,17 @@ def inspect_arrays(points, corner_verts, face_offsets):
 
 
 def inspect_command(args):
+    check_inputs([args.input])
     check_json_target(args, [args.input])
-    stats = {"input": args.input, **inspect_arrays(*read_arrays(args.input, args.object)[:3])}
+    notes = []
+    points, cv, offsets, _ = read_arrays(args.input, args.object, repair=args.repair, notes=notes, strict=False)
+    stats = {"input": args.input, **inspect_arrays(points, cv, offsets)}
+    stats["degenerate_faces"] = int(degenerate_faces(cv, offsets).size)
+    stats["duplicate_faces"] = int(len(duplicate_faces(cv, offsets))) if not stats["degenerate_faces"] else None
+    if args.repair:
+        stats["repaired"] = notes
     if args.json:
-        write_json(args.json, stats)
+        write_json(args.json, stats, [args.input])
     else:
         for key, value in stats.items():
             print(f"{key}: {value}")
@@ -294,15 +427,23 @@ def report_command(args):
         raise UsageError(f"--methods: unknown {', '.join(unknown) or '(none)'}; choose from {', '.join(CLI_METHODS)}")
     if args.cycles < 0:
         raise UsageError("--cycles must be 0 or more")
-    parent = os.path.dirname(os.path.abspath(args.output))
-    if not os.path.isdir(parent):
-        raise InputError(f"{args.output}: the folder it would go in does not exist")
+    check_folder_target(os.path.abspath(args.output), args.output)
+    good, failures = [], []
     for path in args.inputs:  # every input is read and validated before anything is written
-        V, _, _, F = read_arrays(path, triangulate=True)
         try:
-            DualTopology.from_triangles(F, len(V))
-        except MeshError as error:
-            raise about(path, error) from None
+            check_inputs([path])
+            V, _, _, F = read_arrays(path, triangulate=True, repair=args.repair)
+            try:
+                DualTopology.from_triangles(F, len(V))
+            except MeshError as error:
+                raise about(path, error, not args.repair) from None
+        except InputError as error:
+            print(f"{PROG}: error: {error}", file=sys.stderr)
+            failures.append({"input": path, "error": str(error).removeprefix(f"{path}: ")})
+            continue
+        good.append(path)
+    if not good:
+        return 1
     os.makedirs(args.output, exist_ok=True)
     start = time.perf_counter()
 
@@ -310,9 +451,11 @@ def report_command(args):
         if not args.quiet:
             print(f"[{time.perf_counter() - start:6.1f} s] {message}", file=sys.stderr, flush=True)
 
-    build_report(args.inputs, args.output, methods, args.cycles, say)
+    report = build_report(good, args.output, methods, args.cycles, say, failures=failures, repair=args.repair)
+    for failure in report.get("failed", [])[len(failures):]:  # inputs that failed while the report was made
+        print(f"{PROG}: error: {failure['input']}: {failure['error']}", file=sys.stderr)
     print(os.path.abspath(os.path.join(args.output, "index.html")))
-    return 0
+    return 1 if report.get("failed") else 0
 
 
 COMMANDS = {"report": report_command,

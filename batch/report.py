@@ -113,19 +113,50 @@ def mesh_report(path, folder, methods, cycles, say):
     return entry
 
 
-def build_report(inputs, out, methods, cycles, say):
-    """Write DIR/index.html, DIR/report.json and one folder per input; returns the report dict."""
-    entries = []
+def build_report(inputs, out, methods, cycles, say, failures=None, repair=False):
+    """Write DIR/index.html, DIR/report.json and one folder per input; returns the report dict.
+
+    An input that fails (FileError, MeshError) does not stop the others: it is listed under
+    ``failed`` ({"input", "error"}, after the given ``failures``) in report.json and
+    index.html, and the folder made for it is removed. ``repair``: each input is repaired
+    first (core.repair), the repaired mesh written as DIR/NAME/repaired/NAME.ply and
+    reported on; the entry's ``repaired`` says what changed.
+    """
+    import shutil
+
+    from ..blender.file_io import FileError, read_polygon_mesh, write_polygon_mesh
+    from ..core import MeshError
+
+    entries, failed = [], list(failures or [])
     for path in inputs:
         stem = os.path.splitext(os.path.basename(path))[0]
-        entries.append(mesh_report(os.path.abspath(path), os.path.join(out, stem), methods, cycles, say))
+        folder = os.path.join(out, stem)
+        existed = os.path.isdir(folder)
+        try:
+            source, repaired = os.path.abspath(path), None
+            if repair:
+                polygon_mesh, notes = read_polygon_mesh(source, repair=True)
+                os.makedirs(os.path.join(folder, "repaired"), exist_ok=True)
+                source = os.path.join(folder, "repaired", f"{stem}.ply")
+                write_polygon_mesh(polygon_mesh, source)
+                repaired = {"file": f"{stem}/repaired/{stem}.ply", "notes": notes}
+            entry = mesh_report(source, folder, methods, cycles, say)
+        except (FileError, MeshError) as error:
+            failed.append({"input": path, "error": str(error)})
+            if not existed:
+                shutil.rmtree(folder, ignore_errors=True)
+            continue
+        entry["input"] = os.path.abspath(path)
+        if repaired is not None:
+            entry["repaired"] = repaired
+        entries.append(entry)
         for method_data in entries[-1]["methods"].values():
             for key in ("image", "round_trip", "colored_mesh"):
                 method_data[key] = f"{stem}/{method_data[key]}"
         if "cycles_plot" in entries[-1]:
             entries[-1]["cycles_plot"] = f"{stem}/{entries[-1]['cycles_plot']}"
     report = {"methods": list(methods), "cycles": cycles, "meshes": entries,
-              "units": "ratios of the bounding-box diagonal of each original mesh"}
+              "units": "ratios of the bounding-box diagonal of each original mesh", "failed": failed}
     write_text(os.path.join(out, "report.json"), json.dumps(report, indent=2) + "\n")
     write_text(os.path.join(out, "index.html"), report_html(report))
     return report
@@ -147,6 +178,10 @@ def report_html(report):
     for entry in report["meshes"]:
         parts.append(f"<h2>{html.escape(entry['name'])}</h2><p>{entry['vertices']:,} vertices, "
                      f"{entry['faces']:,} faces ({html.escape(entry['input'])})</p>")
+        if "repaired" in entry:
+            notes = "; ".join(entry["repaired"]["notes"]) or "nothing to repair"
+            parts.append(f"<p>Repaired first (<a href='{html.escape(entry['repaired']['file'])}'>the repaired "
+                         f"mesh</a>): {html.escape(notes)}</p>")
         parts.append("<table><tr><th>method</th><th>min</th><th>max</th><th>mean</th><th>RMS</th></tr>")
         for method, data in entry["methods"].items():
             d = data["distance"]
@@ -167,5 +202,10 @@ def report_html(report):
         parts.append("</div>")
         if "cycles_plot" in entry:
             parts.append(f"<p><img src='{html.escape(entry['cycles_plot'])}' alt='error over cycles'></p>")
+    if report.get("failed"):
+        parts.append("<h2>Inputs that failed</h2><ul class='failed'>")
+        parts += [f"<li><code>{html.escape(f['input'])}</code>: {html.escape(f['error'])}</li>"
+                  for f in report["failed"]]
+        parts.append("</ul>")
     parts.append("</body></html>")
     return "\n".join(parts)
