@@ -2,9 +2,9 @@
 
 import bpy
 
-from . import color, convert, inspect, problems
+from . import color, convert, inspect, modifier, problems
 
-CLASSES = convert.CLASSES + problems.CLASSES + inspect.CLASSES + color.CLASSES
+CLASSES = convert.CLASSES + problems.CLASSES + inspect.CLASSES + color.CLASSES + modifier.CLASSES
 
 
 def register():

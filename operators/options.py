@@ -22,8 +22,8 @@ METHOD_ITEMS = [(method.upper(), *METHOD_TEXT[method]) for method in METHODS]  #
 CORE_METHOD = {method.upper(): method for method in METHODS}
 
 
-class ConversionOptions:
-    """Annotations of the conversion options (a mixin for operators and property groups)."""
+class MethodOptions:
+    """Annotations of where the new vertices go: method and smoothness (operators, modifiers, settings)."""
 
     method: EnumProperty(name="Method", items=METHOD_ITEMS, default=TANGENT_PLANES.upper(),
                          description="Where the vertices of the converted mesh are placed")
@@ -33,13 +33,18 @@ class ConversionOptions:
         description="How far each new vertex moves from its face's center toward the tangent planes "
                     "of the surface: 0 keeps it at the center (the shape shrinks), "
                     "the default 1/6 keeps a sphere exactly round")
+
+
+class ConversionOptions(MethodOptions):
+    """Annotations of the conversion options (a mixin for operators and property groups)."""
+
     keep_original: BoolProperty(name="Keep Original", default=True,
                                 description="Add the result as a new object instead of replacing the source")
     use_evaluated: BoolProperty(name="Apply Modifiers", default=True,
                                 description="Convert the mesh as it looks with its modifiers applied")
 
 
-CONVERSION_OPTION_NAMES = tuple(ConversionOptions.__annotations__)
+CONVERSION_OPTION_NAMES = (*MethodOptions.__annotations__, *ConversionOptions.__annotations__)
 
 
 def draw_convert_options(layout, owner):

@@ -1,15 +1,17 @@
 """The interface: the sidebar panel, menu entries and the scene settings they share with the operators."""
 
-from . import menus, panel, properties
+from . import menus, node_menu, panel, properties
 
 
 def register():
     properties.register()
     panel.register()
     menus.register()
+    node_menu.register()
 
 
 def unregister():
+    node_menu.unregister()
     menus.unregister()
     panel.unregister()
     properties.unregister()

@@ -71,6 +71,10 @@ class VIEW3D_PT_simplex_dual_conversion(SimplexDualSubPanel, bpy.types.Panel):
             op = row.operator(idname)
             for name in CONVERSION_OPTION_NAMES:
                 setattr(op, name, getattr(settings, name))
+        row = layout.row(align=True)  # the same conversions, live: a Geometry Nodes modifier
+        for direction, text in (("TO_SIMPLEX", "Live Simplex"), ("TO_TRIANGLES", "Live Triangles")):
+            op = row.operator("object.simplex_dual_add_modifier", text=text, icon="MODIFIER")
+            op.direction, op.method, op.w = direction, settings.method, settings.w
         if problem_of(obj):
             layout.operator("mesh.simplex_dual_select_problems", icon="RESTRICT_SELECT_OFF")
 
