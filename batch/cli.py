@@ -67,10 +67,47 @@ class Parser(argparse.ArgumentParser):
         raise UsageError(f"{message} (see '{self.prog} --help')")
 
 
+class HelpFormatter(argparse.HelpFormatter):
+    """Every option's help ends with its default, unless the help already says what it is."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if "default" in text or action.default in (None, argparse.SUPPRESS) or not action.option_strings:
+            return text
+        default = "off" if action.default is False else action.default
+        return f"{text} (default: {default})"
+
+
+def number(kind, low, what, high=None):
+    """An argparse type: ``kind`` (int or float), finite, at least ``low`` (and at most ``high``)."""
+
+    def parse(text):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+        if not np.isfinite(value) or value < low or (high is not None and value > high):
+            raise argparse.ArgumentTypeError(f"expected {what}, got {text}")
+        return value
+
+    parse.__name__ = what  # argparse names the type in its messages
+    return parse
+
+
+WHOLE = number(int, 0, "a whole number >= 0")
+COUNT = number(int, 1, "a whole number >= 1")
+WEIGHT = number(float, 0.0, "a finite number >= 0")
+
+
 def build_parser():
-    parser = Parser(prog=PROG, description="Convert triangle meshes to simplex meshes and back, "
-                    "keeping the shape (Galdames & Jaillet 2010), and measure what a conversion costs.")
+    parser = Parser(prog=PROG, formatter_class=HelpFormatter,
+                    description="Convert triangle meshes to simplex meshes and back, keeping the shape "
+                    "(Galdames & Jaillet 2010), and measure what a conversion costs. Every command reads "
+                    f"{', '.join(FORMATS)} files and says `--help`.")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=Parser)
+
+    def command(name, **options):
+        return commands.add_parser(name, formatter_class=HelpFormatter, **options)
 
     def repair_option(p):
         p.add_argument("--repair", action="store_true",
@@ -79,66 +116,87 @@ def build_parser():
                        "fan), drop loose vertices; every change is reported. Elements keep the input's order, "
                        "less the removed ones; vertex copies come after the other vertices")
 
+    def object_option(p):
+        p.add_argument("--object", metavar="NAME",
+                       help="the mesh object to read from a .blend input (default: its only mesh object)")
+
+    def json_option(p):
+        p.add_argument("--json", metavar="FILE", help="write the results as JSON to FILE, '-' for stdout "
+                       "(default: a table on stdout)")
+
+    def w_option(p):
+        p.add_argument("--w", type=WEIGHT, default=DEFAULT_W,
+                       help="smoothness: how far each dual vertex follows the normals (the paper's w, eq. 15; "
+                       f"1/6 = {DEFAULT_W:.6f} is exact on a sphere, 0 ignores the normals)")
+
     def method_options(p):
         p.add_argument("--method", choices=CLI_METHODS, default=CLI_METHODS[0],
-                       help="where dual vertices go (default: tangent-planes)")
-        p.add_argument("--w", type=float, default=DEFAULT_W,
-                       help=f"smoothness w of eq. (15) (default {DEFAULT_W:.6f}, exact on spheres)")
+                       help="where dual vertices go: tangent-planes (Galdames & Jaillet) or center-of-mass "
+                       "(as Blender's Dual Mesh node)")
+        w_option(p)
 
-    for name, what in (("to-simplex", "triangulations to simplex meshes (quads are triangulated first)"),
-                       ("to-triangles", "simplex meshes to triangulations")):
-        p = commands.add_parser(name, help=f"convert {what}", description=f"Convert {what}. "
-                                f"Files: {', '.join(FORMATS)}. Output vertex i is dual element i.")
-        p.add_argument("inputs", nargs="+", metavar="IN")
+    def quiet_option(p):
+        p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+
+    for name, what, kind in (("to-simplex", "triangulations to simplex meshes (quads are triangulated first)",
+                              "triangle mesh"),
+                             ("to-triangles", "simplex meshes to triangulations", "simplex mesh")):
+        p = command(name, help=f"convert {what}", description=f"Convert {what}. Files: {', '.join(FORMATS)}. "
+                    "Output vertex i is dual element i.")
+        p.add_argument("inputs", nargs="+", metavar="IN", help=f"{kind} file(s) to convert")
         p.add_argument("-o", "--output", required=True, metavar="OUT",
                        help="output file, or a folder (ending in /, created if missing) for several inputs")
-        p.add_argument("--object", metavar="NAME", help="object to read from a .blend input")
+        object_option(p)
         repair_option(p)
         method_options(p)
 
-    p = commands.add_parser("cycle", help="run the paper's chain TM1 -> SM1 -> TM2 -> … (Figure 6)",
-                            description="Convert back and forth N times and report the mean point-to-point "
-                            "error of every TM(k+1) against TM1 and SM(k) against SM1, as fractions of the "
-                            "first meshes' bounding-box diagonals.")
-    p.add_argument("input", metavar="IN")
-    p.add_argument("--cycles", type=int, required=True, metavar="N")
-    p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-' for stdout)")
-    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
-    p.add_argument("--object", metavar="NAME")
+    p = command("cycle", help="run the paper's chain TM1 -> SM1 -> TM2 -> … (Figure 6)",
+                description="Convert back and forth N times and report the mean point-to-point error of every "
+                "TM(k+1) against TM1 and SM(k) against SM1, as fractions of the first meshes' bounding-box "
+                "diagonals.")
+    p.add_argument("input", metavar="IN", help="triangle mesh file to cycle")
+    p.add_argument("--cycles", type=COUNT, required=True, metavar="N",
+                   help="number of round trips triangulation -> simplex mesh -> triangulation (required)")
+    json_option(p)
+    quiet_option(p)
+    object_option(p)
     repair_option(p)
     method_options(p)
 
-    p = commands.add_parser("compare", help="surface distance from A to B (the paper's Table 1 measure)",
-                            description="Sample surface A and measure the distance to surface B: min, max, "
-                            "mean and RMS as ratios of A's bounding-box diagonal.")
-    p.add_argument("a", metavar="A")
-    p.add_argument("b", metavar="B")
+    p = command("compare", help="surface distance from A to B (the paper's Table 1 measure)",
+                description="Sample surface A and measure the distance to surface B: min, max, mean and RMS as "
+                "ratios of A's bounding-box diagonal. When B has A's faces (a round trip) samples are searched "
+                "around where they were taken, with no spatial tree.")
+    p.add_argument("a", metavar="A", help="mesh file sampled (the original)")
+    p.add_argument("b", metavar="B", help="mesh file measured to (the result)")
     p.add_argument("--sampling", choices=SAMPLINGS, default=METRO,
-                   help="metro: the Metro tool's vertex, edge and face samples, as in the paper's Table 1 "
-                   "(default); area: area-uniform face samples, the paper's integral definition")
-    p.add_argument("--samples", type=int, default=None,
+                   help="metro: the Metro tool's vertex, edge and face samples, as in the paper's Table 1; "
+                   "area: area-uniform face samples, the paper's integral definition")
+    p.add_argument("--samples", type=COUNT, default=None,
                    help="sample budget on A (default: metro 10 per face of the larger mesh, "
                    "area max(10 per face of A, 100000))")
-    p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-' for stdout)")
+    json_option(p)
+    quiet_option(p)
 
-    p = commands.add_parser("report", help="one-cycle distances, heat-map renders, error curves: index.html",
-                            description="For every input: the Table 1 row (one cycle per method), renders of "
-                            "the original colored by its distance to each result on one shared scale (Figure 8), "
-                            "the error over N cycles (Figure 6), in DIR/index.html and DIR/report.json.")
-    p.add_argument("inputs", nargs="+", metavar="IN")
+    p = command("report", help="one-cycle distances, heat-map renders, error curves: index.html",
+                description="For every input: the Table 1 row (one cycle per method), renders of the original "
+                "colored by its distance to each result on one shared scale (Figure 8), the error over N cycles "
+                "(Figure 6), in DIR/index.html and DIR/report.json.")
+    p.add_argument("inputs", nargs="+", metavar="IN", help="triangle mesh file(s) to report on")
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="report folder (created if missing)")
-    p.add_argument("--methods", default="tangent-planes,center-of-mass",
-                   help="comma-separated methods (default: tangent-planes,center-of-mass)")
-    p.add_argument("--cycles", type=int, default=150, metavar="N", help="cycles for the error curves (0: none)")
-    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.add_argument("--methods", default=",".join(CLI_METHODS),
+                   help=f"comma-separated methods, from {', '.join(CLI_METHODS)}")
+    p.add_argument("--cycles", type=WHOLE, default=150, metavar="N", help="cycles for the error curves, 0 for none")
+    w_option(p)
+    quiet_option(p)
     repair_option(p)
 
-    p = commands.add_parser("inspect", help="what a mesh is: kind, counts, genus, boundary, simplex angles",
-                            description="Describe a mesh: kind (triangulation, simplex, other), counts, "
-                            "components, boundary loops, genus, Euler characteristic, non-manifold elements.")
-    p.add_argument("input", metavar="IN")
-    p.add_argument("--json", metavar="FILE", help="write the results as JSON ('-' for stdout)")
-    p.add_argument("--object", metavar="NAME")
+    p = command("inspect", help="what a mesh is: kind, counts, genus, boundary, simplex angles",
+                description="Describe a mesh: kind (triangulation, simplex, other), counts, components, "
+                "boundary loops, genus, Euler characteristic, non-manifold elements.")
+    p.add_argument("input", metavar="IN", help="mesh file to describe")
+    json_option(p)
+    object_option(p)
     repair_option(p)
     return parser
 
@@ -179,11 +237,6 @@ def about(path, error, repairable=False):
     if repairable and isinstance(error, MeshError) and error.kind in REPAIRS:
         hint = f"; --repair {REPAIRS[error.kind]}"
     return InputError(f"{path}: {error}{hint}")
-
-
-def check_method(args):
-    if not (np.isfinite(args.w) and args.w >= 0):
-        raise UsageError(f"--w must be a finite number >= 0, got {args.w}")
 
 
 def check_inputs(paths):
@@ -256,7 +309,6 @@ def listed(names, limit=5):
 
 
 def convert_command(args):
-    check_method(args)
     direction = TO_SIMPLEX if args.command == "to-simplex" else TO_TRIANGLES
     plan = plan_conversions(args, direction)
     method = core_method(args.method)
@@ -323,9 +375,6 @@ def say_repairs(path, notes, quiet=False):
 
 
 def cycle_command(args):
-    check_method(args)
-    if args.cycles < 1:
-        raise UsageError("--cycles must be at least 1")
     check_inputs([args.input])
     check_json_target(args, [args.input])
     notes = []
@@ -425,8 +474,6 @@ def report_command(args):
     unknown = [m for m in methods if m not in CLI_METHODS]
     if unknown or not methods:
         raise UsageError(f"--methods: unknown {', '.join(unknown) or '(none)'}; choose from {', '.join(CLI_METHODS)}")
-    if args.cycles < 0:
-        raise UsageError("--cycles must be 0 or more")
     check_folder_target(os.path.abspath(args.output), args.output)
     good, failures = [], []
     for path in args.inputs:  # every input is read and validated before anything is written
@@ -451,7 +498,8 @@ def report_command(args):
         if not args.quiet:
             print(f"[{time.perf_counter() - start:6.1f} s] {message}", file=sys.stderr, flush=True)
 
-    report = build_report(good, args.output, methods, args.cycles, say, failures=failures, repair=args.repair)
+    report = build_report(good, args.output, methods, args.cycles, say, failures=failures, repair=args.repair,
+                          w=args.w)
     for failure in report.get("failed", [])[len(failures):]:  # inputs that failed while the report was made
         print(f"{PROG}: error: {failure['input']}: {failure['error']}", file=sys.stderr)
     print(os.path.abspath(os.path.join(args.output, "index.html")))

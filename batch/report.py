@@ -23,6 +23,7 @@ from ..core import DEFAULT_W, colormap, cycle_errors
 from .plots import line_plot_svg
 from .progress import Progress, core_method
 
+
 def write_colored(points, corner_verts, offsets, rgba, path):
     """The original mesh with its distance colors as a PLY (sRGB vertex colors); returns the file name."""
     mesh = new_mesh("colored", points, corner_verts, offsets)
@@ -36,12 +37,12 @@ def write_colored(points, corner_verts, offsets, rgba, path):
     return os.path.basename(path)
 
 
-def write_round_trip(mesh, target, method):
+def write_round_trip(mesh, target, method, w=DEFAULT_W):
     """TM -> SM -> TM of bpy ``mesh`` with ``method``, written to ``target`` (PLY) as ``to-triangles`` writes it."""
     core_method_name = core_method(method)
-    simplex = CONVERTERS[TO_SIMPLEX](mesh, "simplex", core_method_name, DEFAULT_W).mesh
+    simplex = CONVERTERS[TO_SIMPLEX](mesh, "simplex", core_method_name, w).mesh
     try:
-        back = CONVERTERS[TO_TRIANGLES](simplex, "round_trip", core_method_name, DEFAULT_W).mesh
+        back = CONVERTERS[TO_TRIANGLES](simplex, "round_trip", core_method_name, w).mesh
     finally:
         bpy.data.meshes.remove(simplex)
     try:
@@ -50,7 +51,7 @@ def write_round_trip(mesh, target, method):
         bpy.data.meshes.remove(back)
 
 
-def mesh_report(path, folder, methods, cycles, say):
+def mesh_report(path, folder, methods, cycles, say, w=DEFAULT_W):
     """Everything about one input; returns its report.json entry."""
     stem = os.path.splitext(os.path.basename(path))[0]
     os.makedirs(folder, exist_ok=True)
@@ -58,7 +59,7 @@ def mesh_report(path, folder, methods, cycles, say):
         points, (cv, offsets) = mesh_points(mesh), mesh_polygons(mesh)
         triangles, _ = triangulated_polygons(mesh)
         for method in methods:
-            write_round_trip(mesh, os.path.join(folder, f"{method}.ply"), method)
+            write_round_trip(mesh, os.path.join(folder, f"{method}.ply"), method, w)
     entry = {"input": path, "name": stem, "vertices": int(len(points)), "faces": int(len(offsets) - 1),
              "methods": {}}
     for method in methods:
@@ -72,7 +73,7 @@ def mesh_report(path, folder, methods, cycles, say):
         say(f"{stem}: {method} one cycle measured ({time.perf_counter() - started:.1f} s)")
         if cycles:
             progress = Progress(say, f"{stem}: {method}", interval=2.0)
-            rows = cycle_errors(points, triangles, cycles, core_method(method), progress=progress)
+            rows = cycle_errors(points, triangles, cycles, core_method(method), w, progress=progress)
             entry["methods"][method]["cycles"] = rows
     if {"center-of-mass", "tangent-planes"} <= set(methods):
         com, ours = (entry["methods"][m]["distance"] for m in ("center-of-mass", "tangent-planes"))
@@ -113,7 +114,7 @@ def mesh_report(path, folder, methods, cycles, say):
     return entry
 
 
-def build_report(inputs, out, methods, cycles, say, failures=None, repair=False):
+def build_report(inputs, out, methods, cycles, say, failures=None, repair=False, w=DEFAULT_W):
     """Write DIR/index.html, DIR/report.json and one folder per input; returns the report dict.
 
     An input that fails (FileError, MeshError) does not stop the others: it is listed under
@@ -140,7 +141,7 @@ def build_report(inputs, out, methods, cycles, say, failures=None, repair=False)
                 source = os.path.join(folder, "repaired", f"{stem}.ply")
                 write_polygon_mesh(polygon_mesh, source)
                 repaired = {"file": f"{stem}/repaired/{stem}.ply", "notes": notes}
-            entry = mesh_report(source, folder, methods, cycles, say)
+            entry = mesh_report(source, folder, methods, cycles, say, w)
         except (FileError, MeshError) as error:
             failed.append({"input": path, "error": str(error)})
             if not existed:
@@ -153,28 +154,40 @@ def build_report(inputs, out, methods, cycles, say, failures=None, repair=False)
         for method_data in entries[-1]["methods"].values():
             for key in ("image", "round_trip", "colored_mesh"):
                 method_data[key] = f"{stem}/{method_data[key]}"
+            method_data["images"] = [f"{stem}/{image}" for image in method_data["images"]]
         if "cycles_plot" in entries[-1]:
             entries[-1]["cycles_plot"] = f"{stem}/{entries[-1]['cycles_plot']}"
-    report = {"methods": list(methods), "cycles": cycles, "meshes": entries,
+    report = {"methods": list(methods), "cycles": cycles, "w": w, "meshes": entries,
               "units": "ratios of the bounding-box diagonal of each original mesh", "failed": failed}
     write_text(os.path.join(out, "report.json"), json.dumps(report, indent=2) + "\n")
     write_text(os.path.join(out, "index.html"), report_html(report))
     return report
 
 
-def report_html(report):
-    def number(x):
-        return f"{x:.6f}"
+GAIN_DEFINITION = ("gain = 1 − tangent planes ÷ center of mass: how much smaller the tangent-plane error is "
+                   "than Blender's Dual Mesh placement (higher is better; 50 % is half the error)")
 
+
+def percent(ratio):
+    """A distance given as a ratio of the diagonal, written in % of the diagonal."""
+    return f"{100.0 * ratio:.4f}"
+
+
+def report_html(report):
+    """index.html of a report: every figure in % of the original's bounding-box diagonal, each defined
+    where it is shown."""
     parts = ["<!doctype html><html><head><meta charset='utf-8'><title>Simplex Dual report</title>",
-             "<style>body{font-family:sans-serif;max-width:1700px;margin:2em auto;padding:0 1em}"
+             "<style>body{font-family:sans-serif;max-width:1700px;margin:2em auto;padding:0 1em;line-height:1.4}"
              "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 8px;text-align:right}"
              ".row{display:flex;gap:1em;flex-wrap:wrap}.row figure{margin:0}img{max-width:100%}"
-             ".bar{height:14px;width:400px;background:linear-gradient(to right,#440154,#482878,#3e4a89,#31688e,"
-             "#26828e,#1f9e89,#35b779,#6dcd59,#b4de2c,#fde725)}</style></head><body>",
+             ".note{color:#444;max-width:60em}</style></head><body>",
              "<h1>Simplex Dual report</h1>",
-             f"<p>One cycle TM &rarr; SM &rarr; TM per method; distances from the original surface to the result, "
-             f"{html.escape(report['units'])}.</p>"]
+             "<p class='note'>Each mesh is converted to its simplex mesh and back to a triangulation (one cycle "
+             "TM &rarr; SM &rarr; TM) with each method. <b>Every figure is in % of the original mesh's "
+             "bounding-box diagonal.</b> Distances are measured from the original surface to the result: the "
+             "original is sampled as the Metro tool does (every vertex, points along every edge, points on the "
+             "faces: 10 samples per face in all, as in the paper's Table 1) and each sample's distance to the "
+             "nearest point of the result is taken.</p>"]
     for entry in report["meshes"]:
         parts.append(f"<h2>{html.escape(entry['name'])}</h2><p>{entry['vertices']:,} vertices, "
                      f"{entry['faces']:,} faces ({html.escape(entry['input'])})</p>")
@@ -182,25 +195,33 @@ def report_html(report):
             notes = "; ".join(entry["repaired"]["notes"]) or "nothing to repair"
             parts.append(f"<p>Repaired first (<a href='{html.escape(entry['repaired']['file'])}'>the repaired "
                          f"mesh</a>): {html.escape(notes)}</p>")
-        parts.append("<table><tr><th>method</th><th>min</th><th>max</th><th>mean</th><th>RMS</th></tr>")
+        parts.append("<table><tr><th>distance to the result, % of the diagonal</th><th>min</th><th>max</th>"
+                     "<th>mean</th><th>RMS</th></tr>")
         for method, data in entry["methods"].items():
             d = data["distance"]
-            parts.append(f"<tr><th>{method}</th>" + "".join(f"<td>{number(d[k])}</td>"
+            parts.append(f"<tr><th>{method}</th>" + "".join(f"<td>{percent(d[k])}</td>"
                                                              for k in ("min", "max", "mean", "rms")) + "</tr>")
         if "gain_percent" in entry:
             g = entry["gain_percent"]
-            parts.append("<tr><th>gain</th><td></td>" + "".join(f"<td>{g[k]:.1f} %</td>"
-                                                               for k in ("max", "mean", "rms")) + "</tr>")
+            parts.append("<tr><th>gain of tangent planes</th><td></td>" + "".join(
+                f"<td>{g[k]:.1f} %</td>" for k in ("max", "mean", "rms")) + "</tr>")
         parts.append("</table>")
+        if "gain_percent" in entry:
+            parts.append(f"<p class='note'>{html.escape(GAIN_DEFINITION)}.</p>")
         scale = entry["color_scale"]
-        parts.append(f"<p>Vertices colored by their distance to each result, one scale for all: 0 "
-                     f"<span class='bar' style='display:inline-block;vertical-align:middle'></span> "
-                     f"{scale['max_ratio']:.6f} (and above)</p><div class='row'>")
+        parts.append(f"<p class='note'>The original, colored by each vertex's distance to the result: the same "
+                     f"scale for every method, 0 to {percent(scale['max_ratio'])} % of the diagonal (the 99th "
+                     "percentile of all methods' vertex distances; larger distances take the top color), the "
+                     "same two views (front and back), the color bar in every image.</p><div class='row'>")
         for method, data in entry["methods"].items():
-            parts.append(f"<figure><img src='{html.escape(data['image'])}' alt='{method}'>"
-                         f"<figcaption>{method}</figcaption></figure>")
+            for image, side in zip(data["images"], ("front", "back")):
+                parts.append(f"<figure><img src='{html.escape(image)}' alt='{method}, {side}'>"
+                             f"<figcaption>{method}, {side}</figcaption></figure>")
         parts.append("</div>")
         if "cycles_plot" in entry:
+            parts.append(f"<p class='note'>Over {report['cycles']} cycles (the paper's Figure 6): the mean distance "
+                         "of each cycle's triangulation to the first one, vertex to vertex, and likewise for the "
+                         "simplex meshes, % of their bounding-box diagonals.</p>")
             parts.append(f"<p><img src='{html.escape(entry['cycles_plot'])}' alt='error over cycles'></p>")
     if report.get("failed"):
         parts.append("<h2>Inputs that failed</h2><ul class='failed'>")

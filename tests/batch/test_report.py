@@ -174,3 +174,61 @@ def test_show_colors_and_overlay(scene):
     source = bpy.data.objects["Ball"]
     assert result.matrix_world == source.matrix_world and result.show_wire
     assert tuple(result.color) != tuple(source.color)
+
+
+def frame_regions(path):
+    """(model part above the legend band (h, w, 3), legend band (h, w, 3)) of a heat-map render, top row first."""
+    from simplex_dual.blender.render import LEGEND_BAND
+
+    (width, height), pixels = image_pixels(path)
+    rgb = pixels[:, :3].reshape(height, width, 3)[::-1]            # Blender stores the bottom row first
+    band = int(round(LEGEND_BAND * height))
+    return rgb[:height - band], rgb[height - band:]
+
+
+def test_every_view_shows_the_model_filling_most_of_the_frame(report):
+    folder, data = report
+    for method_data in data["meshes"][0]["methods"].values():
+        assert len(method_data["images"]) == 2                      # front and back
+        for image in method_data["images"]:
+            model, _ = frame_regions(folder / "out" / image)
+            drawn = np.argwhere(~np.all(model > 0.99, axis=2))
+            extent = (drawn.max(axis=0) - drawn.min(axis=0) + 1) / model.shape[:2]
+            assert extent.max() > 0.85 and extent.min() > 0.3, (image, extent)
+
+
+def test_every_heat_map_carries_its_color_bar_with_the_colormap_ends(report):
+    """The bar runs from the colormap's first color (dark purple) to its last (yellow), on the model's row
+    of the image where the scale is written; the scale printed in the page is the one drawn in the image."""
+    from simplex_dual.blender.render import ColorScale
+
+    folder, data = report
+    entry = data["meshes"][0]
+    for method_data in entry["methods"].values():
+        for image in method_data["images"]:
+            _, legend = frame_regions(folder / "out" / image)
+            colored = ~np.all(legend > 0.9, axis=2) & (legend.max(axis=2) - legend.min(axis=2) > 0.15)
+            rows = np.flatnonzero(colored.sum(axis=1) > 0.3 * legend.shape[1])
+            assert rows.size, f"{image}: no color bar in the bottom band"
+            bar = legend[rows[rows.size // 2]]
+            columns = np.flatnonzero(colored[rows[rows.size // 2]])
+            low, high = bar[columns[2]], bar[columns[-3]]
+            assert low[2] > low[1] and low[0] > low[1]             # purple: blue and red over green
+            assert high[1] > high[2] and high[0] > high[2]         # yellow: red and green over blue
+    scale = entry["color_scale"]
+    top = ColorScale(0.0, scale["max_percent"], "%", "").end_labels()[1]
+    html_text = (folder / "out" / "index.html").read_text()
+    assert f"{100 * scale['max_ratio']:.4f} % of the diagonal" in html_text
+    assert top.startswith("≥ ") and top.endswith(" %")
+    assert float(top[2:-2]) == pytest.approx(scale["max_percent"], rel=5e-3)
+
+
+def test_the_page_states_one_unit_and_defines_the_gain(report):
+    folder, data = report
+    page = (folder / "out" / "index.html").read_text()
+    assert "Every figure is in % of the original mesh's bounding-box diagonal" in page
+    assert "gain = 1 − tangent planes ÷ center of mass" in page
+    assert "sampled as the Metro tool does" in page
+    entry = data["meshes"][0]
+    ours = entry["methods"]["tangent-planes"]["distance"]["mean"]
+    assert f"<td>{100 * ours:.4f}</td>" in page                    # the table in % of the diagonal

@@ -1,0 +1,43 @@
+"""Every option of every command says what it does and what it defaults to; numbers are range-checked."""
+
+import argparse
+
+import pytest
+from helpers import run_cli
+
+from simplex_dual.batch.cli import HelpFormatter, build_parser
+
+
+def commands():
+    parser = build_parser()
+    (sub,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    return sub.choices
+
+
+@pytest.mark.parametrize("name", sorted(commands()))
+def test_every_option_has_help_that_states_its_default(name):
+    parser = commands()[name]
+    formatter = HelpFormatter(name)
+    for action in parser._actions:
+        if isinstance(action, argparse._HelpAction):
+            continue
+        text = formatter._get_help_string(action)
+        assert text and len(text) > 12, f"{name} {action.dest}: no help"
+        if action.option_strings and not action.required:
+            assert "default" in text, f"{name} {action.option_strings}: the default is not stated"
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["compare", "a.ply", "b.ply", "--samples", "-5"], "--samples"),
+    (["compare", "a.ply", "b.ply", "--samples", "ten"], "--samples"),
+    (["cycle", "a.ply", "--cycles", "0"], "--cycles"),
+    (["report", "a.ply", "-o", "out", "--cycles", "-1"], "--cycles"),
+    (["to-simplex", "a.ply", "-o", "b.ply", "--w", "nan"], "--w"),
+    (["to-simplex", "a.ply", "-o", "b.ply", "--w", "-0.1"], "--w"),
+    (["report", "a.ply", "-o", "out", "--w", "inf"], "--w"),
+])
+def test_numeric_options_are_range_checked_before_anything_runs(argv, fragment, tmp_path):
+    result = run_cli(*argv, cwd=tmp_path)
+    assert result.returncode == 2 and fragment in result.stderr
+    assert result.stderr.count("\n") == 1 and result.stderr.startswith("simplex_dual: error: ")
+    assert list(tmp_path.iterdir()) == []
