@@ -172,6 +172,8 @@ def figure_8():
                   f"in {seconds:.0f} s; color scale 0 to {scale:.6f} of the diagonal and above)", "",
                   f"![center of mass](report/{stem}/center-of-mass.png) ![tangent planes](report/{stem}/tangent-planes.png)",
                   "", f"![error over cycles](report/{stem}/cycles.svg)", ""]
+    annotated_picture(os.path.join(target, "bun_zipper", "tangent-planes.png"),
+                      os.path.join(DOCS, "reading-the-report.svg"), "Reading a heat map of the report")
     with open(os.path.join(target, "index.html"), "w") as page:
         page.write("<!doctype html><meta charset='utf-8'><title>Simplex Dual: Figure 8</title>"
                    "<h1>Bunny, horse, block</h1>" + "".join(
@@ -179,6 +181,47 @@ def figure_8():
                        f"<img src='{os.path.splitext(n)[0]}/tangent-planes.png' width='49%'>"
                        f"<img src='{os.path.splitext(n)[0]}/cycles.svg'>" for n, (label, _) in PAPER.items()))
     return lines
+
+
+def annotated_picture(image, target, title):
+    """docs/reading-the-report.svg: one report render with callouts saying what each part means.
+
+    The PNG is embedded (an SVG shown as an image may not load other files); positions follow
+    the legend layout of blender/render.py (the bar in the bottom LEGEND_BAND of the image).
+    """
+    import base64
+
+    from simplex_dual.blender.render import IMAGE_SIZE, LEGEND_BAND
+
+    width, height = IMAGE_SIZE
+    band = LEGEND_BAND * height
+    bar_y, title_y = height - 0.56 * band, height - 0.12 * band
+    data = base64.b64encode(open(image, "rb").read()).decode("ascii")
+    margin = 330
+    callouts = [  # (text lines, where it points (x, y) on the image, where the text sits (y))
+        (["Each vertex of the original, colored by its", "distance to the result of one round trip"],
+         (0.5 * width, 0.35 * height), 0.2 * height),
+        (["The color bar: one scale for every method", "of the report, dark = no distance"],
+         (0.35 * width, bar_y), 0.6 * height),
+        (["The top of the scale: the 99th percentile", "of all vertex distances; farther vertices", "take the top color"],
+         (0.81 * width, bar_y - 26), 0.74 * height),
+        (["Unit: % of the original's bounding-box", "diagonal, as everywhere in the report"],
+         (0.9 * width, title_y - 6), 0.9 * height)]
+    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" '
+             f'width="{width + margin}" height="{height}" font-family="sans-serif" font-size="14">',
+             f'<rect width="{width + margin}" height="{height}" fill="white"/>',
+             f'<image width="{width}" height="{height}" xlink:href="data:image/png;base64,{data}"/>',
+             f'<text x="{width + 16}" y="28" font-size="16" font-weight="bold">{title}</text>']
+    for k, (lines, (x, y), text_y) in enumerate(callouts, start=1):
+        parts.append(f'<line x1="{x:.0f}" y1="{y:.0f}" x2="{width + 8}" y2="{text_y:.0f}" stroke="#d62728" '
+                     'stroke-width="1.5"/>')
+        parts.append(f'<circle cx="{x:.0f}" cy="{y:.0f}" r="11" fill="#d62728"/>'
+                     f'<text x="{x:.0f}" y="{y + 5:.0f}" fill="white" text-anchor="middle" font-weight="bold">{k}</text>')
+        parts += [f'<text x="{width + 16}" y="{text_y + 5 + 18 * i:.0f}">{"" if i else f"{k}. "}{line}</text>'
+                  for i, line in enumerate(lines)]
+    parts.append("</svg>")
+    with open(target, "w") as out:
+        out.write("\n".join(parts) + "\n")
 
 
 def benchmark(script, *args):
