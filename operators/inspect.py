@@ -68,8 +68,8 @@ class OBJECT_OT_simplex_dual_round_trip(ActiveMeshInObjectMode, JobOperator, bpy
         settings.check_max, settings.check_mean, settings.check_rms = (
             100 * summary["max"], 100 * summary["mean"], 100 * summary["rms"])
         settings.check_samples = summary["samples"]
-        self.report({"INFO"}, f"{self.subject}: max {settings.check_max:.4f} %, mean {settings.check_mean:.4f} %, "
-                              f"RMS {settings.check_rms:.4f} % of the bounding-box diagonal")
+        self.report({"INFO"}, f"{self.subject}: max {settings.check_max:.3g} %, mean {settings.check_mean:.3g} %, "
+                              f"RMS {settings.check_rms:.3g} % of the bounding-box diagonal")
         return {"FINISHED"}
 
 

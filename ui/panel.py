@@ -91,8 +91,8 @@ class VIEW3D_PT_simplex_dual_inspection(SimplexDualSubPanel, bpy.types.Panel):
         if settings.check_target == obj:
             col = layout.column(align=True)
             col.label(text="Distance to Original (% of Bounding Box Diagonal)")
-            col.label(text=f"Max {settings.check_max:.4f}   Mean {settings.check_mean:.4f}   "
-                           f"RMS {settings.check_rms:.4f}")
+            col.label(text=f"Max {settings.check_max:.3g}   Mean {settings.check_mean:.3g}   "
+                           f"RMS {settings.check_rms:.3g}")
 
 
 class VIEW3D_PT_simplex_dual_colors(SimplexDualSubPanel, bpy.types.Panel):
