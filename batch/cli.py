@@ -138,6 +138,17 @@ def build_parser():
     def quiet_option(p):
         p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
 
+    def cluster_options(p):
+        engine = p.add_mutually_exclusive_group()
+        engine.add_argument("--scheduler", metavar="ADDRESS",
+                            help="run each input as one task on the Dask cluster at ADDRESS (tcp://HOST:PORT), "
+                            "see docs/cluster.md (default: this process)")
+        engine.add_argument("--workers", type=COUNT, metavar="N",
+                            help="run each input as one task on a local Dask cluster of N worker processes "
+                            "(default: this process)")
+        p.add_argument("--json", metavar="FILE", help="with --scheduler or --workers: a summary, each input with "
+                       "its status, time and worker, '-' for stdout (default: none)")
+
     for name, what, kind in (("to-simplex", "triangulations to simplex meshes (quads are triangulated first)",
                               "triangle mesh"),
                              ("to-triangles", "simplex meshes to triangulations", "simplex mesh")):
@@ -149,6 +160,7 @@ def build_parser():
         object_option(p)
         repair_option(p)
         method_options(p)
+        cluster_options(p)
 
     p = command("cycle", help="run the paper's chain TM1 -> SM1 -> TM2 -> … (Figure 6)",
                 description="Convert back and forth N times and report the mean point-to-point error of every "
@@ -190,6 +202,7 @@ def build_parser():
     w_option(p)
     quiet_option(p)
     repair_option(p)
+    cluster_options(p)
 
     p = command("inspect", help="what a mesh is: kind, counts, genus, boundary, simplex angles",
                 description="Describe a mesh: kind (triangulation, simplex, other), counts, components, "
@@ -308,9 +321,23 @@ def listed(names, limit=5):
     return ", ".join(names[:limit]) + (f" and {len(names) - limit} more" if len(names) > limit else "")
 
 
+def on_cluster(args):
+    """Whether --scheduler or --workers was given (after checking what the parser cannot)."""
+    if args.json and args.scheduler is None and args.workers is None:
+        raise UsageError("--json goes with --scheduler or --workers")
+    return args.scheduler is not None or args.workers is not None
+
+
 def convert_command(args):
     direction = TO_SIMPLEX if args.command == "to-simplex" else TO_TRIANGLES
     plan = plan_conversions(args, direction)
+    if on_cluster(args):
+        from .cluster import run_on_cluster
+
+        rest = ["--method", args.method, "--w", repr(args.w), *(["--object", args.object] if args.object else []),
+                *(["--repair"] if args.repair else [])]
+        return run_on_cluster(args.command, [source for source, _ in plan], [target for _, target in plan], rest,
+                              scheduler=args.scheduler, workers=args.workers, json_path=args.json)
     method = core_method(args.method)
     inputs = [source for source, _ in plan]
     failed = 0
@@ -475,6 +502,13 @@ def report_command(args):
     if unknown or not methods:
         raise UsageError(f"--methods: unknown {', '.join(unknown) or '(none)'}; choose from {', '.join(CLI_METHODS)}")
     check_folder_target(os.path.abspath(args.output), args.output)
+    if on_cluster(args):
+        from .cluster import run_on_cluster
+
+        rest = ["--methods", args.methods, "--cycles", str(args.cycles), "--w", repr(args.w),
+                *(["--quiet"] if args.quiet else []), *(["--repair"] if args.repair else [])]
+        return run_on_cluster("report", args.inputs, args.output, rest, scheduler=args.scheduler,
+                              workers=args.workers, json_path=args.json)
     good, failures = [], []
     for path in args.inputs:  # every input is read and validated before anything is written
         try:

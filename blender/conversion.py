@@ -1,32 +1,79 @@
-"""The one conversion path, bpy mesh in -> bpy mesh out, shared by operators and CLI."""
+"""The one conversion path, bpy mesh in -> bpy mesh out, shared by operators and CLI.
+
+Everything the source carries crosses the dual and comes back: every attribute by the pairing
+and naming rules of :mod:`..core.dual_attributes`, vertex groups, shape keys (each through
+the same method on the same topology), UV and color flags (see :mod:`.attributes` for what
+Blender keeps where). The result's edges are written from numpy, so EDGE attributes land on
+known edges. A mesh custom property (:data:`.attributes.RECORD`) keeps what the way back needs:
+
+    stashed_vertex_groups   groups whose exact weights are the mesh's ``simplex:<name>`` FACE attributes
+    active_color, default_color   the source's active and default color attributes
+
+Materials: the simplex faces get ``material_index`` (and ``sharp_face``) by majority of their
+triangles, so the simplex mesh renders with the source's material slots (which the operator
+copies); the exact per-triangle values ride along as ``simplex:material_index`` on the points.
+"""
 
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..core import MeshError, simplex_geometry, to_simplex, to_triangles
-from .mesh_data import (get_attribute, mesh_corner_edges, mesh_points, mesh_polygons, new_mesh, set_attribute,
-                        triangulated_polygons)
+from ..core import MeshError
+from ..core.attributes import Attribute, PolygonMesh
+from ..core.dual_attributes import (  # noqa: F401
+    ANGLE,
+    FACE_DUAL,
+    LEAD_FACE,
+    METRIC,
+    POINT_DUAL,
+    RADIUS,
+    ROLE,
+    TO_SIMPLEX,
+    TO_TRIANGLES,
+    convert,
+)
+from .attributes import (
+    RECORD,
+    color_flags,
+    mesh_record,
+    read_attributes,
+    read_shape_keys,
+    read_vertex_groups,
+    set_color_flags,
+    set_uv_flags,
+    uv_flags,
+    write_attributes,
+    write_shape_keys,
+    write_vertex_groups,
+)
+from .mesh_data import mesh_corner_edges, mesh_edges, mesh_points, mesh_polygons, new_mesh, triangulated_mesh
 
-TO_SIMPLEX = "to_simplex"
-TO_TRIANGLES = "to_triangles"
-
-# Attribute names are part of the file contract (PLY keeps them).
-LEAD_FACE = "simplex_lead_face"
-POINT_DUAL = "point_dual_index"   # simplex vertex -> its triangle (-1: helper); triangulation vertex -> its face
-FACE_DUAL = "face_dual_index"     # simplex face -> its triangulation vertex; triangle -> its simplex vertex
-ROLE = "simplex_role"            # 0 triangle dual, 1 boundary midpoint, 2 boundary corner
-ANGLE = "simplex_angle"
-METRIC = "simplex_metric"
-RADIUS = "simplex_radius"
+CUSTOM_NORMALS_WARNING = ("custom split normals are not kept (they belong to the old geometry); "
+                          "the result is shaded by its own sharp edges and flat faces")
 
 
 @dataclass
 class Conversion:
-    """A converted mesh and what the user should be told about it."""
+    """A converted mesh and what the user should be told about it (warnings: what could not be kept)."""
 
     mesh: object
     notes: list = field(default_factory=list)
+    warnings: list = field(default_factory=list)
+
+
+@dataclass
+class SourceMesh:
+    """A bpy mesh read for conversion: arrays, attributes and what Blender keeps beside them."""
+
+    polygon_mesh: PolygonMesh
+    corner_edge: np.ndarray
+    vertex_groups: list
+    stashed_groups: list
+    shape_keys: object
+    uv_flags: tuple
+    color_flags: tuple
+    record: dict
+    warnings: list
 
 
 def read_checked_points(mesh):
@@ -36,57 +83,88 @@ def read_checked_points(mesh):
     return points
 
 
+def read_source(mesh, topology_mesh=None):
+    """Read ``mesh`` for conversion; its faces, edges and attributes from ``topology_mesh`` when
+    given (the triangulated copy: same vertices), vertex groups and shape keys from ``mesh``."""
+    topology_mesh = mesh if topology_mesh is None else topology_mesh
+    points = read_checked_points(mesh)
+    corner_verts, offsets = mesh_polygons(topology_mesh)
+    attributes, skipped = read_attributes(topology_mesh, leave_out=(ANGLE, METRIC, RADIUS, ROLE))  # recomputed
+    warnings = [f"attribute {name!r} is not kept (its data type cannot cross)" for name in skipped]
+    groups = read_vertex_groups(mesh)
+    for name, weights in groups.items():
+        attributes[name] = Attribute("POINT", "FLOAT", weights)
+    shape_keys, warning = read_shape_keys(mesh)
+    if warning:
+        warnings.append(warning)
+    if "custom_normal" in mesh.attributes or getattr(mesh, "has_custom_normals", False):
+        warnings.append(CUSTOM_NORMALS_WARNING)
+    record = mesh_record(mesh)
+    polygon_mesh = PolygonMesh(points, corner_verts, offsets, mesh_edges(topology_mesh), attributes)
+    return SourceMesh(polygon_mesh, mesh_corner_edges(topology_mesh), list(groups),
+                      list(record.get("stashed_vertex_groups", [])), shape_keys, uv_flags(mesh),
+                      color_flags(mesh), record, warnings)
+
+
+def convert_source(source, direction, method, w):
+    """The core conversion of a :class:`SourceMesh` (a :class:`..core.dual_attributes.DualMesh`)."""
+    return convert(source.polygon_mesh, direction, method, w, corner_edge=source.corner_edge,
+                   vertex_groups=source.vertex_groups, stashed_groups=source.stashed_groups,
+                   shapes=None if source.shape_keys is None else source.shape_keys.co)
+
+
+def build_result(name, dual, source):
+    """The bpy mesh of a DualMesh, with its attributes, vertex groups, shape keys and flags; returns (mesh, warnings)."""
+    polygons = dual.mesh
+    result = new_mesh(name, polygons.points, polygons.corner_verts, polygons.face_offsets, polygons.edges,
+                      dual.corner_edge)
+    try:
+        warnings = write_attributes(result, polygons.attributes)
+        warnings += write_vertex_groups(result, dual.vertex_groups)
+        write_shape_keys(result, source.shape_keys, dual.shapes)
+        set_uv_flags(result, *source.uv_flags)
+        active, default = source.color_flags
+        # the record names the flags of the mesh the source came from: the way back restores them
+        colors = {attribute.name for attribute in result.color_attributes}
+        recorded_active, recorded_default = source.record.get("active_color", ""), source.record.get("default_color", "")
+        set_color_flags(result, recorded_active if recorded_active in colors else active,
+                        recorded_default if recorded_default in colors else default)
+        record = {"active_color": active, "default_color": default}
+        if dual.stashed_groups:
+            record["stashed_vertex_groups"] = list(dual.stashed_groups)
+        result[RECORD] = record
+    except BaseException:
+        from .mesh_data import remove_mesh
+
+        remove_mesh(result)
+        raise
+    return result, warnings
+
+
 def simplex_from_mesh(mesh, name, method, w):
     """Triangulation (quads and n-gons are triangulated first) -> new simplex mesh."""
-    points = read_checked_points(mesh)
-    triangles, split = triangulated_polygons(mesh)
-    corner_edge = None if split else mesh_corner_edges(mesh)  # Blender's edges spare the core a sort
-    sm = to_simplex(points, triangles, method, w, corner_edge=corner_edge)
-    result = new_mesh(name, sm.points, sm.corner_verts, sm.face_offsets)
-    write_simplex_attributes(result, sm)
-    notes = []
-    if split:
-        notes.append(f"triangulated {split} non-triangle faces first")
-    if sm.dropped_vertices:
-        notes.append(f"dropped {sm.dropped_vertices} loose vertices")
-    return Conversion(result, notes)
-
-
-def write_simplex_attributes(mesh, sm):
-    topology = sm.topology
-    role = np.zeros(topology.n_simplex_vertices, dtype=np.int32)
-    role[topology.midpoint_vertex] = 1
-    role[topology.corner_vertex] = 2
-    dual = np.full(topology.n_simplex_vertices, -1, dtype=np.int32)
-    dual[topology.triangle_vertex] = np.arange(topology.n_triangles)
-    geometry = simplex_geometry(sm.points, topology.neighbours)
-    set_attribute(mesh, LEAD_FACE, "POINT", sm.lead_face.astype(np.int32))
-    set_attribute(mesh, POINT_DUAL, "POINT", dual)
-    set_attribute(mesh, ROLE, "POINT", role)
-    set_attribute(mesh, ANGLE, "POINT", np.nan_to_num(geometry.angle))
-    set_attribute(mesh, METRIC, "POINT", np.nan_to_num(geometry.metric))
-    set_attribute(mesh, RADIUS, "POINT", np.nan_to_num(geometry.radius))
-    set_attribute(mesh, FACE_DUAL, "FACE", sm.source_vertex.astype(np.int32))
+    read_checked_points(mesh)
+    with triangulated_mesh(mesh) as (triangles, split):
+        source = read_source(mesh, triangles)
+    dual = convert_source(source, TO_SIMPLEX, method, w)
+    result, warnings = build_result(name, dual, source)
+    notes = [f"triangulated {split} non-triangle faces first"] if split else []
+    return Conversion(result, notes + dual.notes, source.warnings + warnings)
 
 
 def triangles_from_mesh(mesh, name, method, w):
     """Simplex mesh -> new triangulation. A mesh of triangles is refused as such."""
-    points = read_checked_points(mesh)
-    corner_verts, offsets = mesh_polygons(mesh)
-    lead = get_attribute(mesh, LEAD_FACE)
+    source = read_source(mesh)
     try:
-        tm = to_triangles(points, corner_verts, offsets, None if lead is None else lead.astype(np.int64),
-                          method, w, corner_edge=mesh_corner_edges(mesh))
+        dual = convert_source(source, TO_TRIANGLES, method, w)
     except MeshError as error:
-        if (np.diff(offsets) == 3).all() and error.kind == "not_3_connected":
+        if (np.diff(source.polygon_mesh.face_offsets) == 3).all() and error.kind == "not_3_connected":
             raise MeshError("is_triangulation",
-                            "the mesh is a triangulation, not a simplex mesh (convert it to a simplex mesh instead)")
+                            "the mesh is a triangulation, not a simplex mesh (convert it to a simplex mesh instead)") \
+                from None
         raise
-    result = new_mesh(name, tm.vertices, tm.triangles.ravel(), np.arange(0, tm.triangles.size + 1, 3))
-    set_attribute(result, FACE_DUAL, "FACE", tm.source_vertex.astype(np.int32))
-    set_attribute(result, POINT_DUAL, "POINT", np.arange(tm.vertices.shape[0], dtype=np.int32))
-    notes = [f"dropped {tm.dropped_vertices} loose vertices"] if tm.dropped_vertices else []
-    return Conversion(result, notes)
+    result, warnings = build_result(name, dual, source)
+    return Conversion(result, dual.notes, source.warnings + warnings)
 
 
 CONVERTERS = {TO_SIMPLEX: simplex_from_mesh, TO_TRIANGLES: triangles_from_mesh}

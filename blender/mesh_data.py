@@ -1,5 +1,7 @@
 """Blender meshes <-> numpy arrays, with foreach_get / foreach_set only."""
 
+import contextlib
+
 import bpy
 import numpy as np
 
@@ -41,8 +43,22 @@ def mesh_corner_edges(mesh):
     return corner_edges.astype(np.int64)
 
 
-def new_mesh(name, points, corner_verts, face_offsets):
-    """A new bpy mesh from (n, 3) points and polygon CSR; edges are derived by Blender."""
+def mesh_edges(mesh):
+    """(e, 2) int64 vertex pairs of a mesh's edges, in its own order (Blender's ``.edge_verts``)."""
+    edges = np.empty(2 * len(mesh.edges), dtype=np.int32)
+    if edges.size:
+        mesh.attributes[".edge_verts"].data.foreach_get("value", edges)
+    return edges.reshape(-1, 2).astype(np.int64)
+
+
+def new_mesh(name, points, corner_verts, face_offsets, edges=None, corner_edge=None):
+    """A new bpy mesh from (n, 3) points and polygon CSR.
+
+    With ``edges`` (e, 2) and ``corner_edge`` (k,) (the edge of every corner, corner -> next
+    corner) the edges are written as given, so that edge attributes land on known edges, and
+    ``mesh.validate()`` finds nothing to fix; it is also 5x faster than having Blender derive
+    them (10 ms instead of 54 at 327k triangles). Without them Blender derives the edges.
+    """
     mesh = bpy.data.meshes.new(name)
     mesh.vertices.add(points.shape[0])
     mesh.loops.add(corner_verts.size)
@@ -52,7 +68,15 @@ def new_mesh(name, points, corner_verts, face_offsets):
     if corner_verts.size:
         mesh.attributes[".corner_vert"].data.foreach_set("value", corner_verts.astype(np.int32))
     mesh.polygons.foreach_set("loop_start", face_offsets[:-1].astype(np.int32))
-    mesh.update(calc_edges=True)
+    if edges is None:
+        mesh.update(calc_edges=True)
+        return mesh
+    mesh.edges.add(len(edges))
+    if len(edges):
+        mesh.attributes[".edge_verts"].data.foreach_set("value", np.ascontiguousarray(edges, dtype=np.int32).ravel())
+    if corner_verts.size:
+        mesh.attributes[".corner_edge"].data.foreach_set("value", np.asarray(corner_edge, dtype=np.int32))
+    mesh.update()
     return mesh
 
 
@@ -92,37 +116,70 @@ def get_attribute(mesh, name):
 
 
 def triangulated_polygons(mesh):
-    """(F (m, 3) int64, number of faces that were split) for any polygon mesh.
+    """(F (m, 3) int64, number of faces that were split) for any polygon mesh (see :func:`triangulated_mesh`)."""
+    with triangulated_mesh(mesh) as (triangles, split):
+        return mesh_polygons(triangles)[0].reshape(-1, 3), split
 
-    Triangles are returned as they are; quads and n-gons are split with
-    ``bmesh.ops.triangulate`` (beauty), which keeps vertex indices. Where beauty puts
-    a diagonal on an edge the mesh already has (Suzanne has such a pair of quads
-    around a valence-2 vertex), those quads are split along their other diagonal.
+
+@contextlib.contextmanager
+def triangulated_mesh(mesh):
+    """Yield (a mesh of triangles, number of faces that were split): ``mesh`` itself when it has
+    only triangles, else a temporary copy (removed after) split by ``bmesh.ops.triangulate``.
+
+    The copy keeps the vertex indices and every attribute (bmesh copies face and corner
+    values onto the triangles; new diagonal edges get defaults); vertex groups and shape keys
+    are read from the original. Beauty split, except where beauty puts a diagonal on an edge
+    the mesh already has (Suzanne has such a pair of quads around a valence-2 vertex): those
+    quads are split along their other diagonal.
     """
     corner_verts, offsets = mesh_polygons(mesh)
     sizes = np.diff(offsets)
     split = int(np.count_nonzero(sizes != 3))
     if split == 0:
-        return corner_verts.reshape(-1, 3), 0
-    F = bmesh_triangulate(mesh, {})
-    n = len(mesh.vertices)
-    stats = mesh_statistics(n, F.ravel(), np.arange(0, F.size + 1, 3))
-    if stats["non_manifold_edges"]:
-        bad = {tuple(e) for e in stats["problem_edges"].tolist()}
-        fixed_quads = {}
-        for face in np.flatnonzero(sizes == 4):
-            q = corner_verts[offsets[face]:offsets[face] + 4].tolist()
-            if tuple(sorted((q[1], q[3]))) in bad:
-                fixed_quads[int(face)] = "FIXED"            # split 0-2 instead of 1-3
-            elif tuple(sorted((q[0], q[2]))) in bad:
-                fixed_quads[int(face)] = "ALTERNATE"  # split 1-3 instead of 0-2
-        if fixed_quads:
-            F = bmesh_triangulate(mesh, fixed_quads)
-    return F, split
+        yield mesh, 0
+        return
+    triangles = bmesh_triangulated(mesh, {})
+    try:
+        F = mesh_polygons(triangles)[0].reshape(-1, 3)
+        stats = mesh_statistics(len(mesh.vertices), F.ravel(), np.arange(0, F.size + 1, 3))
+        if stats["non_manifold_edges"]:
+            bad = {tuple(e) for e in stats["problem_edges"].tolist()}
+            fixed_quads = {}
+            for face in np.flatnonzero(sizes == 4):
+                q = corner_verts[offsets[face]:offsets[face] + 4].tolist()
+                if tuple(sorted((q[1], q[3]))) in bad:
+                    fixed_quads[int(face)] = "FIXED"            # split 0-2 instead of 1-3
+                elif tuple(sorted((q[0], q[2]))) in bad:
+                    fixed_quads[int(face)] = "ALTERNATE"  # split 1-3 instead of 0-2
+            if fixed_quads:
+                remove_mesh(triangles)
+                triangles = bmesh_triangulated(mesh, fixed_quads)
+        yield triangles, split
+    finally:
+        remove_mesh(triangles)
+
+
+def remove_mesh(mesh):
+    """Remove a temporary mesh and the shape keys it may own (Blender may free them with it, or not)."""
+    key_name = None if mesh.shape_keys is None else mesh.shape_keys.name
+    bpy.data.meshes.remove(mesh)
+    key = None if key_name is None else bpy.data.shape_keys.get(key_name)
+    if key is not None and key.users == 0:
+        bpy.data.batch_remove([key])
 
 
 def bmesh_triangulate(mesh, quad_methods):
-    """Triangles of ``mesh`` by bmesh: beauty, except faces given in ``quad_methods`` {index: method}."""
+    """Triangles (m, 3) of ``mesh`` by bmesh: beauty, except faces given in ``quad_methods`` {index: method}."""
+    triangulated = bmesh_triangulated(mesh, quad_methods)
+    try:
+        cv, _ = mesh_polygons(triangulated)
+    finally:
+        remove_mesh(triangulated)
+    return cv.reshape(-1, 3)
+
+
+def bmesh_triangulated(mesh, quad_methods):
+    """A new mesh: ``mesh`` split into triangles by bmesh (see :func:`bmesh_triangulate`)."""
     import bmesh
 
     bm = bmesh.new()
@@ -136,19 +193,25 @@ def bmesh_triangulate(mesh, quad_methods):
         for method, faces in groups.items():
             bmesh.ops.triangulate(bm, faces=faces, quad_method=method, ngon_method="BEAUTY")
         triangulated = bpy.data.meshes.new("simplex_dual_triangulated")
-        try:
-            bm.to_mesh(triangulated)
-            cv, _ = mesh_polygons(triangulated)
-        finally:
-            bpy.data.meshes.remove(triangulated)
+        bm.to_mesh(triangulated)
     finally:
         bm.free()
-    return cv.reshape(-1, 3)
+    return triangulated
+
+
+def has_active_modifiers(obj):
+    """Whether any modifier of ``obj`` is enabled in the viewport (so evaluating changes the mesh)."""
+    return any(modifier.show_viewport for modifier in obj.modifiers)
 
 
 def object_mesh(obj, depsgraph, evaluated):
-    """Context manager-free access to an object's mesh: returns (mesh, release callable)."""
-    if not evaluated:
+    """Context manager-free access to an object's mesh: returns (mesh, release callable).
+
+    With ``evaluated`` the mesh with modifiers applied; an object without enabled modifiers
+    gives its own mesh (the same geometry, except that the evaluated one holds the shape-key
+    mix instead of the basis: the original keeps its shape keys convertible).
+    """
+    if not evaluated or not has_active_modifiers(obj):
         return obj.data, lambda: None
     evaluated_object = obj.evaluated_get(depsgraph)
     return evaluated_object.to_mesh(), evaluated_object.to_mesh_clear

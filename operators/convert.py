@@ -5,6 +5,7 @@ import bpy
 from ..blender.conversion import CONVERTERS, TO_SIMPLEX, TO_TRIANGLES
 from ..blender.mesh_data import object_mesh
 from ..blender.problems import remember_problem
+from ..blender.source_link import link_source
 from ..core import MeshError
 from .options import CORE_METHOD, ConversionOptions, draw_convert_options
 
@@ -52,6 +53,9 @@ class ConvertOperator(ConversionOptions):
             place_result(context, source, conversion.mesh, self.as_keywords(), self.direction)
         notes = [f"{s.name}: {', '.join(c.notes)}" for s, c in results if c.notes]
         self.report({"INFO"}, f"Converted {len(results)} object(s)" + (f" ({'; '.join(notes)})" if notes else ""))
+        warnings = [f"{s.name}: {'; '.join(c.warnings)}" for s, c in results if c.warnings]
+        if warnings:  # what could not be kept (custom split normals, shape keys under modifiers, …)
+            self.report({"WARNING"}, ". ".join(warnings) + ".")
         return {"FINISHED"}
 
 
@@ -63,10 +67,13 @@ def place_result(context, source, mesh, options, direction):
         collection.objects.link(result)
     for material in source.data.materials:
         mesh.materials.append(material)
-    result["simplex_dual_source"] = source.name
-    result["simplex_dual_direction"] = direction
-    result["simplex_dual_method"] = CORE_METHOD[options["method"]]
-    result["simplex_dual_w"] = float(options["w"])
+    settings = {"direction": direction, "method": CORE_METHOD[options["method"]], "w": float(options["w"])}
+    if hasattr(result, "simplex_dual"):  # the pointer property the interface registers
+        link_source(result, source, settings)
+    else:
+        result["simplex_dual_source"] = source.name
+        for key, value in settings.items():
+            result[f"simplex_dual_{key}"] = value
     if not options["keep_original"]:
         old_name = source.name
         bpy.data.objects.remove(source)

@@ -1,9 +1,11 @@
-"""Select, in Edit Mode, the elements that stopped the last conversion."""
+"""Select, in Edit Mode, the elements that stopped the last conversion, or repair the mesh so that it converts."""
 
 import bpy
 
-from ..blender.problems import problem_of, select_elements
-from .options import refuse
+from ..blender.file_io import bpy_mesh_of, polygon_mesh_of
+from ..blender.problems import forget_problem, problem_of, select_elements
+from ..core.repair import repair
+from .options import ActiveMeshInObjectMode, refuse
 
 
 class MESH_OT_simplex_dual_select_problems(bpy.types.Operator):
@@ -34,4 +36,32 @@ class MESH_OT_simplex_dual_select_problems(bpy.types.Operator):
         return {"FINISHED"}
 
 
-CLASSES = (MESH_OT_simplex_dual_select_problems,)
+class OBJECT_OT_simplex_dual_make_convertible(ActiveMeshInObjectMode, bpy.types.Operator):
+    """Repair the active mesh so that it converts: remove degenerate and duplicate faces, orient the faces
+    consistently, split vertices where separate fans meet, drop loose vertices (undoable)"""
+
+    bl_idname = "object.simplex_dual_make_convertible"
+    bl_label = "Make Convertible"
+    bl_options = {"REGISTER", "UNDO"}
+
+    def execute(self, context):
+        obj = context.active_object
+        repaired, notes = repair(polygon_mesh_of(obj.data))
+        if not notes:
+            self.report({"INFO"}, f"{obj.name} has nothing to repair")
+            return {"CANCELLED"}
+        mesh, refused = bpy_mesh_of(repaired, obj.data.name)
+        for material in obj.data.materials:
+            mesh.materials.append(material)
+        old = obj.data
+        obj.data = mesh
+        if old.users == 0:
+            bpy.data.meshes.remove(old)
+        forget_problem(obj)
+        # A repair changes the user's mesh (and its element order): a warning, never a quiet note.
+        lost = ["vertex groups and shape keys are not kept"] if old is not None else []
+        self.report({"WARNING"}, f"{obj.name}: " + "; ".join(notes + refused + lost))
+        return {"FINISHED"}
+
+
+CLASSES = (MESH_OT_simplex_dual_select_problems, OBJECT_OT_simplex_dual_make_convertible)

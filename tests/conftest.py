@@ -40,6 +40,14 @@ class NoBlender:
 
 if os.environ.get("SIMPLEX_DUAL_NO_BPY") == "1":
     sys.meta_path.insert(0, NoBlender())
+
+# CI runs the property tests on fixed examples (a red CI must be reproducible); locally they
+# explore anew every run and keep what fails in .hypothesis/.
+from hypothesis import settings  # noqa: E402
+
+settings.register_profile("ci", derandomize=True, database=None)
+if os.environ.get("CI"):
+    settings.load_profile("ci")
 EXTENSION_MODULE = "bl_ext.user_default.simplex_dual"
 
 _scratch = pathlib.Path(tempfile.mkdtemp(prefix="simplex_dual_tests_"))

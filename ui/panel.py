@@ -76,7 +76,9 @@ class VIEW3D_PT_simplex_dual_conversion(SimplexDualSubPanel, bpy.types.Panel):
             op = row.operator("object.simplex_dual_add_modifier", text=text, icon="MODIFIER")
             op.direction, op.method, op.w = direction, settings.method, settings.w
         if problem_of(obj):
-            layout.operator("mesh.simplex_dual_select_problems", icon="RESTRICT_SELECT_OFF")
+            row = layout.row(align=True)
+            row.operator("mesh.simplex_dual_select_problems", icon="RESTRICT_SELECT_OFF")
+            row.operator("object.simplex_dual_make_convertible", icon="TOOL_SETTINGS")
 
 
 class VIEW3D_PT_simplex_dual_inspection(SimplexDualSubPanel, bpy.types.Panel):
@@ -129,7 +131,9 @@ def draw_statistics(layout, stats):
         grid.label(text=label)
         grid.label(text="–" if stats[key] is None else str(stats[key]))
     if stats["problem_edges"].size or stats["problem_vertices"].size:
-        layout.operator("object.simplex_dual_select_non_manifold", icon="RESTRICT_SELECT_OFF")
+        row = layout.row(align=True)
+        row.operator("object.simplex_dual_select_non_manifold", icon="RESTRICT_SELECT_OFF")
+        row.operator("object.simplex_dual_make_convertible", icon="TOOL_SETTINGS")
 
 
 def wrap(text, width):

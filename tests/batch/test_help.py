@@ -35,9 +35,20 @@ def test_every_option_has_help_that_states_its_default(name):
     (["to-simplex", "a.ply", "-o", "b.ply", "--w", "nan"], "--w"),
     (["to-simplex", "a.ply", "-o", "b.ply", "--w", "-0.1"], "--w"),
     (["report", "a.ply", "-o", "out", "--w", "inf"], "--w"),
+    (["to-simplex", "a.ply", "-o", "out/", "--workers", "0"], "--workers"),
+    (["report", "a.ply", "-o", "out", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], "--scheduler"),
 ])
 def test_numeric_options_are_range_checked_before_anything_runs(argv, fragment, tmp_path):
     result = run_cli(*argv, cwd=tmp_path)
     assert result.returncode == 2 and fragment in result.stderr
     assert result.stderr.count("\n") == 1 and result.stderr.startswith("simplex_dual: error: ")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_cluster_summary_needs_a_cluster(tmp_path):
+    from simplex_dual.core.generators import icosphere, write_ply
+
+    write_ply(tmp_path / "ball.ply", *icosphere(1))
+    result = run_cli("to-simplex", tmp_path / "ball.ply", "-o", f"{tmp_path}/out/", "--json", "-")
+    assert result.returncode == 2 and "--json goes with --scheduler or --workers" in result.stderr
+    assert not (tmp_path / "out").exists()

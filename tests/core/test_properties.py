@@ -79,4 +79,7 @@ def test_round_trip_is_exact_finite_and_keeps_euler(surface, method):
     # No point far from its face: within twice the face's radius of its centroid (bound of the solver).
     centroids = V[F].mean(axis=1)
     radius = np.linalg.norm(V[F] - centroids[:, None], axis=2).max(axis=1)
-    assert (np.linalg.norm(sm.points[:len(F)] - centroids, axis=1) <= 2.0 * radius * (1 + 1e-9) + 1e-300).all()
+    # Rounding allows a few ulps of the coordinates: a triangle whose corners coincide has radius 0,
+    # and its dual vertex lands within ~1e-15 of the centroid (Hypothesis found one).
+    rounding = 1e-12 * np.abs(centroids).max(axis=1)
+    assert (np.linalg.norm(sm.points[:len(F)] - centroids, axis=1) <= 2.0 * radius * (1 + 1e-9) + rounding).all()
