@@ -106,11 +106,11 @@ def read_source(mesh, topology_mesh=None):
                       color_flags(mesh), record, warnings)
 
 
-def convert_source(source, direction, method, w):
+def convert_source(source, direction, method, w, refine=0):
     """The core conversion of a :class:`SourceMesh` (a :class:`..core.dual_attributes.DualMesh`)."""
     return convert(source.polygon_mesh, direction, method, w, corner_edge=source.corner_edge,
                    vertex_groups=source.vertex_groups, stashed_groups=source.stashed_groups,
-                   shapes=None if source.shape_keys is None else source.shape_keys.co)
+                   shapes=None if source.shape_keys is None else source.shape_keys.co, refine=refine)
 
 
 def build_result(name, dual, source):
@@ -141,22 +141,25 @@ def build_result(name, dual, source):
     return result, warnings
 
 
-def simplex_from_mesh(mesh, name, method, w):
-    """Triangulation (quads and n-gons are triangulated first) -> new simplex mesh."""
+def simplex_from_mesh(mesh, name, method, w, refine=0):
+    """Triangulation (quads and n-gons are triangulated first) -> new simplex mesh.
+
+    ``refine``: iterations of the refined inverse (core.refine; 0: the paper's single pass).
+    """
     read_checked_points(mesh)
     with triangulated_mesh(mesh) as (triangles, split):
         source = read_source(mesh, triangles)
-    dual = convert_source(source, TO_SIMPLEX, method, w)
+    dual = convert_source(source, TO_SIMPLEX, method, w, refine)
     result, warnings = build_result(name, dual, source)
     notes = [f"triangulated {split} non-triangle faces first"] if split else []
     return Conversion(result, notes + dual.notes, source.warnings + warnings)
 
 
-def triangles_from_mesh(mesh, name, method, w):
-    """Simplex mesh -> new triangulation. A mesh of triangles is refused as such."""
+def triangles_from_mesh(mesh, name, method, w, refine=0):
+    """Simplex mesh -> new triangulation. A mesh of triangles is refused as such. ``refine`` as above."""
     source = read_source(mesh)
     try:
-        dual = convert_source(source, TO_TRIANGLES, method, w)
+        dual = convert_source(source, TO_TRIANGLES, method, w, refine)
     except MeshError as error:
         if (np.diff(source.polygon_mesh.face_offsets) == 3).all() and error.kind == "not_3_connected":
             raise MeshError("is_triangulation",

@@ -735,14 +735,33 @@ def conversion_attributes(elements, points=None):
             FACE_DUAL: Attribute("FACE", "INT", topology.source_vertex.astype(np.int32))}
 
 
+def shape_simplex_points(V, topology, method, w, refine):
+    """A shape key's simplex positions: the conversion's own pass, refined as the mesh is."""
+    if not refine:
+        return simplex_points(V, topology, method, w)
+    from .refine import refine_simplex
+
+    return refine_simplex(V, topology, iterations=refine, method=method, w=w)[0]
+
+
+def shape_triangulation_points(P, topology, method, w, sharpen, refine):
+    """A shape key's triangulation positions: the conversion's own pass, refined as the mesh is."""
+    if not refine:
+        return triangulation_points(P, topology, method, w, sharpen)
+    from .refine import refine_triangulation
+
+    return refine_triangulation(P, topology, iterations=refine, method=method, w=w, sharpen=sharpen)[0]
+
+
 def convert(mesh, direction, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN, corner_edge=None,
-            vertex_groups=(), stashed_groups=(), shapes=None):
+            vertex_groups=(), stashed_groups=(), shapes=None, refine=0):
     """Convert a :class:`.PolygonMesh` with everything it carries; returns a :class:`DualMesh`.
 
     direction: TO_SIMPLEX (every face a triangle) or TO_TRIANGLES. corner_edge: (k,) the edge
     of every corner when ``mesh.edges`` is given (else matched by a sort). vertex_groups,
     stashed_groups: see :func:`carry_attributes`. shapes: {name: (n, 3)} more positions of the
-    same vertices (shape keys); each goes through the same method on the same topology.
+    same vertices (shape keys); each goes through the same method on the same topology, and
+    the same ``refine`` iterations (:mod:`.refine`; 0 is the paper's single pass).
     Raises :class:`.MeshError` naming the problem and the offending elements.
     """
     points = np.asarray(mesh.points, dtype=np.float64)
@@ -753,13 +772,14 @@ def convert(mesh, direction, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT
         sizes = np.diff(np.asarray(mesh.face_offsets))
         refuse_if(sizes != 3, "not_triangles", "faces that are not triangles (triangulate them first)", "FACE")
         triangles = np.asarray(mesh.corner_verts, dtype=np.int64).reshape(-1, 3)
-        sm = to_simplex(points, triangles, method, w, corner_edge=corner_edge)
+        sm = to_simplex(points, triangles, method, w, corner_edge=corner_edge, refine=refine)
         elements = dual_elements(sm.topology, TO_SIMPLEX, n, mesh.edges, corner_edge)
         positions = np.concatenate([sm.points, points[elements.loose_source]])
     elif direction == TO_TRIANGLES:
         lead = attributes.get(LEAD_FACE)
         lead = None if lead is None or lead.domain != "POINT" else np.asarray(lead.values, dtype=np.int64)
-        tm = to_triangles(points, mesh.corner_verts, mesh.face_offsets, lead, method, w, sharpen, corner_edge)
+        tm = to_triangles(points, mesh.corner_verts, mesh.face_offsets, lead, method, w, sharpen, corner_edge,
+                          refine=refine)
         elements = dual_elements(tm.topology, TO_TRIANGLES, n, mesh.edges, corner_edge)
         positions = np.concatenate([tm.vertices, points[elements.loose_source]])
         slot = recorded_point_slots(attributes, elements)
@@ -779,12 +799,12 @@ def convert(mesh, direction, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT
         if co.shape[0] != n:
             raise MeshError("bad_points", f"shape key {name!r} has {co.shape[0]} points, the mesh {n}")
         if direction == TO_SIMPLEX:
-            dual = simplex_points(np.take(co, topology.source_vertex, axis=0), topology, method, w)
+            dual = shape_simplex_points(np.take(co, topology.source_vertex, axis=0), topology, method, w, refine)
             dual_shapes[name] = np.concatenate([dual, co[elements.loose_source]])
         else:
             co = co.copy()
             co[elements.loose_source] = 0.0
-            dual = np.concatenate([triangulation_points(co, topology, method, w, sharpen),
+            dual = np.concatenate([shape_triangulation_points(co, topology, method, w, sharpen, refine),
                                    np.asarray(shapes[name], dtype=np.float64)[elements.loose_source]])
             dual_shapes[name] = dual if slot is None else np.take(dual, np.argsort(slot), axis=0)
 

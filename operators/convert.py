@@ -35,7 +35,7 @@ class ConvertOperator(ConversionOptions):
                 mesh, release = object_mesh(source, depsgraph, self.use_evaluated)
                 try:
                     name = f"{source.name} {RESULT_SUFFIX[self.direction]}"
-                    results.append((source, convert(mesh, name, CORE_METHOD[self.method], self.w)))
+                    results.append((source, convert(mesh, name, CORE_METHOD[self.method], self.w, self.refine)))
                 except MeshError as error:
                     remember_problem(source, error)
                     hint = " Use Simplex ▸ Select Problems to see them." if error.indices.size else ""

@@ -6,7 +6,7 @@ definitions and names), the poll of the operators that work on the active mesh, 
 import threading
 
 import bpy
-from bpy.props import BoolProperty, EnumProperty, FloatProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
 
 from ..core import CENTER_OF_MASS, DEFAULT_W, METHODS, TANGENT_PLANES, MeshError
 
@@ -38,6 +38,11 @@ class MethodOptions:
 class ConversionOptions(MethodOptions):
     """Annotations of the conversion options (a mixin for operators and property groups)."""
 
+    refine: IntProperty(
+        name="Refine", default=0, min=0, soft_max=10,
+        description="Extra passes that make the conversion undo itself: the result is the mesh whose own "
+                    "conversion gives back what you started from. 0 is the single pass of the paper; "
+                    "each pass costs about one more conversion")
     keep_original: BoolProperty(name="Keep Original", default=True,
                                 description="Add the result as a new object instead of replacing the source")
     use_evaluated: BoolProperty(name="Apply Modifiers", default=True,
@@ -54,6 +59,7 @@ def draw_convert_options(layout, owner):
     row = layout.row()
     row.enabled = owner.method == TANGENT_PLANES.upper()
     row.prop(owner, "w")
+    layout.prop(owner, "refine")
     layout.prop(owner, "keep_original")
     layout.prop(owner, "use_evaluated")
 
