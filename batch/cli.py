@@ -129,6 +129,11 @@ def build_parser():
                        help="smoothness: how far each dual vertex follows the normals (the paper's w, eq. 15; "
                        f"1/6 = {DEFAULT_W:.6f} is exact on a sphere, 0 ignores the normals)")
 
+    def refine_option(p, what):
+        p.add_argument("--refine", type=WHOLE, default=0, metavar="N",
+                       help=f"{what}: at most N iterations of the refined inverse (docs/refine.md), 0 for the "
+                       "paper's single pass; 3 reaches the documented gains and costs about 110 passes")
+
     def method_options(p):
         p.add_argument("--method", choices=CLI_METHODS, default=CLI_METHODS[0],
                        help="where dual vertices go: tangent-planes (Galdames & Jaillet) or center-of-mass "
@@ -160,6 +165,8 @@ def build_parser():
         object_option(p)
         repair_option(p)
         method_options(p)
+        refine_option(p, "the simplex mesh whose plain way back is the input" if name == "to-simplex" else
+                      "the triangulation whose simplex mesh is closest to the input, in least squares")
         cluster_options(p)
 
     p = command("cycle", help="run the paper's chain TM1 -> SM1 -> TM2 -> … (Figure 6)",
@@ -174,6 +181,7 @@ def build_parser():
     object_option(p)
     repair_option(p)
     method_options(p)
+    refine_option(p, "each cycle's way back to triangles")
 
     p = command("compare", help="surface distance from A to B (the paper's Table 1 measure)",
                 description="Sample surface A and measure the distance to surface B: min, max, mean and RMS as "
@@ -200,6 +208,7 @@ def build_parser():
                    help=f"comma-separated methods, from {', '.join(CLI_METHODS)}")
     p.add_argument("--cycles", type=WHOLE, default=150, metavar="N", help="cycles for the error curves, 0 for none")
     w_option(p)
+    refine_option(p, "the way back to triangles, in the round trip and the cycles")
     quiet_option(p)
     repair_option(p)
     cluster_options(p)
@@ -334,7 +343,8 @@ def convert_command(args):
     if on_cluster(args):
         from .cluster import run_on_cluster
 
-        rest = ["--method", args.method, "--w", repr(args.w), *(["--object", args.object] if args.object else []),
+        rest = ["--method", args.method, "--w", repr(args.w), "--refine", str(args.refine),
+                *(["--object", args.object] if args.object else []),
                 *(["--repair"] if args.repair else [])]
         return run_on_cluster(args.command, [source for source, _ in plan], [target for _, target in plan], rest,
                               scheduler=args.scheduler, workers=args.workers, json_path=args.json)
@@ -346,7 +356,7 @@ def convert_command(args):
             notes = []
             with imported_mesh(source, args.object, repair=args.repair, notes=notes) as mesh:
                 name = os.path.splitext(os.path.basename(target))[0]
-                conversion = CONVERTERS[direction](mesh, name, method, args.w)
+                conversion = CONVERTERS[direction](mesh, name, method, args.w, args.refine)
             try:
                 os.makedirs(os.path.dirname(target), exist_ok=True)  # -o DIR/: the output folder itself
                 left_out = write_mesh(conversion.mesh, target, {"simplex_dual_source": source,
@@ -411,7 +421,7 @@ def cycle_command(args):
     progress = None if quiet else Progress(lambda line: print(line, file=sys.stderr, flush=True),
                                            os.path.basename(args.input))
     try:
-        rows = cycle_errors(V, F, args.cycles, core_method(args.method), args.w, progress)
+        rows = cycle_errors(V, F, args.cycles, core_method(args.method), args.w, progress, refine=args.refine)
     except MeshError as error:
         raise about(args.input, error, not args.repair) from None
     data = {"method": args.method, "w": args.w, "input": args.input, "cycles": rows}
@@ -506,6 +516,7 @@ def report_command(args):
         from .cluster import run_on_cluster
 
         rest = ["--methods", args.methods, "--cycles", str(args.cycles), "--w", repr(args.w),
+                "--refine", str(args.refine),
                 *(["--quiet"] if args.quiet else []), *(["--repair"] if args.repair else [])]
         return run_on_cluster("report", args.inputs, args.output, rest, scheduler=args.scheduler,
                               workers=args.workers, json_path=args.json)
@@ -533,7 +544,7 @@ def report_command(args):
             print(f"[{time.perf_counter() - start:6.1f} s] {message}", file=sys.stderr, flush=True)
 
     report = build_report(good, args.output, methods, args.cycles, say, failures=failures, repair=args.repair,
-                          w=args.w)
+                          w=args.w, refine=args.refine)
     for failure in report.get("failed", [])[len(failures):]:  # inputs that failed while the report was made
         print(f"{PROG}: error: {failure['input']}: {failure['error']}", file=sys.stderr)
     print(os.path.abspath(os.path.join(args.output, "index.html")))

@@ -37,12 +37,12 @@ def write_colored(points, corner_verts, offsets, rgba, path):
     return os.path.basename(path)
 
 
-def write_round_trip(mesh, target, method, w=DEFAULT_W):
+def write_round_trip(mesh, target, method, w=DEFAULT_W, refine=0):
     """TM -> SM -> TM of bpy ``mesh`` with ``method``, written to ``target`` (PLY) as ``to-triangles`` writes it."""
     core_method_name = core_method(method)
     simplex = CONVERTERS[TO_SIMPLEX](mesh, "simplex", core_method_name, w).mesh
     try:
-        back = CONVERTERS[TO_TRIANGLES](simplex, "round_trip", core_method_name, w).mesh
+        back = CONVERTERS[TO_TRIANGLES](simplex, "round_trip", core_method_name, w, refine).mesh
     finally:
         bpy.data.meshes.remove(simplex)
     try:
@@ -51,7 +51,7 @@ def write_round_trip(mesh, target, method, w=DEFAULT_W):
         bpy.data.meshes.remove(back)
 
 
-def mesh_report(path, folder, methods, cycles, say, w=DEFAULT_W):
+def mesh_report(path, folder, methods, cycles, say, w=DEFAULT_W, refine=0):
     """Everything about one input; returns its report.json entry."""
     stem = os.path.splitext(os.path.basename(path))[0]
     os.makedirs(folder, exist_ok=True)
@@ -59,7 +59,7 @@ def mesh_report(path, folder, methods, cycles, say, w=DEFAULT_W):
         points, (cv, offsets) = mesh_points(mesh), mesh_polygons(mesh)
         triangles, _ = triangulated_polygons(mesh)
         for method in methods:
-            write_round_trip(mesh, os.path.join(folder, f"{method}.ply"), method, w)
+            write_round_trip(mesh, os.path.join(folder, f"{method}.ply"), method, w, refine)
     entry = {"input": path, "name": stem, "vertices": int(len(points)), "faces": int(len(offsets) - 1),
              "methods": {}}
     for method in methods:
@@ -73,7 +73,7 @@ def mesh_report(path, folder, methods, cycles, say, w=DEFAULT_W):
         say(f"{stem}: {method} one cycle measured ({time.perf_counter() - started:.1f} s)")
         if cycles:
             progress = Progress(say, f"{stem}: {method}", interval=2.0)
-            rows = cycle_errors(points, triangles, cycles, core_method(method), w, progress=progress)
+            rows = cycle_errors(points, triangles, cycles, core_method(method), w, progress=progress, refine=refine)
             entry["methods"][method]["cycles"] = rows
     if {"center-of-mass", "tangent-planes"} <= set(methods):
         com, ours = (entry["methods"][m]["distance"] for m in ("center-of-mass", "tangent-planes"))
@@ -114,7 +114,7 @@ def mesh_report(path, folder, methods, cycles, say, w=DEFAULT_W):
     return entry
 
 
-def build_report(inputs, out, methods, cycles, say, failures=None, repair=False, w=DEFAULT_W):
+def build_report(inputs, out, methods, cycles, say, failures=None, repair=False, w=DEFAULT_W, refine=0):
     """Write DIR/index.html, DIR/report.json and one folder per input; returns the report dict.
 
     An input that fails (FileError, MeshError) does not stop the others: it is listed under
@@ -141,7 +141,7 @@ def build_report(inputs, out, methods, cycles, say, failures=None, repair=False,
                 source = os.path.join(folder, "repaired", f"{stem}.ply")
                 write_polygon_mesh(polygon_mesh, source)
                 repaired = {"file": f"{stem}/repaired/{stem}.ply", "notes": notes}
-            entry = mesh_report(source, folder, methods, cycles, say, w)
+            entry = mesh_report(source, folder, methods, cycles, say, w, refine)
         except (FileError, MeshError) as error:
             failed.append({"input": path, "error": str(error)})
             if not existed:
@@ -157,7 +157,7 @@ def build_report(inputs, out, methods, cycles, say, failures=None, repair=False,
             method_data["images"] = [f"{stem}/{image}" for image in method_data["images"]]
         if "cycles_plot" in entries[-1]:
             entries[-1]["cycles_plot"] = f"{stem}/{entries[-1]['cycles_plot']}"
-    report = {"methods": list(methods), "cycles": cycles, "w": w, "meshes": entries,
+    report = {"methods": list(methods), "cycles": cycles, "w": w, "refine": refine, "meshes": entries,
               "units": "ratios of the bounding-box diagonal of each original mesh", "failed": failed}
     write_text(os.path.join(out, "report.json"), json.dumps(report, indent=2) + "\n")
     write_text(os.path.join(out, "index.html"), report_html(report))

@@ -192,11 +192,15 @@ def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpe
     return V.T
 
 
-def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W, corner_edge=None):
+def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W, corner_edge=None, refine=0,
+               tolerance=None):
     """Triangulation -> simplex mesh (paper section 3).
 
     vertices: (n, 3) float; triangles: (m, 3) int, counter-clockwise, manifold.
     corner_edge: optional (3m,) edge id of every corner, when the caller has them.
+    refine: 0 (the paper's single pass) or at most this many iterations of
+    :func:`.refine.refine_simplex`, making :func:`to_triangles` (default options) return the
+    vertices; tolerance: stop once its RMS residual is this fraction of the diagonal.
     Raises :class:`MeshError` naming the problem and the offending elements.
     """
     check_method(method, w)
@@ -207,6 +211,10 @@ def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W, corner_e
     V = check_points(V, int(F.max()) + 1, "vertices")
     V = V[topology.source_vertex] if topology.dropped_vertices else V
     P = simplex_points(V, topology, method, w)
+    if refine:
+        from .refine import refine_simplex  # refine builds on this module
+
+        P = refine_simplex(V, topology, P0=P, iterations=refine, tolerance=tolerance, method=method, w=w)[0]
     lead = np.full(topology.n_simplex_vertices, -1, dtype=np.int64)
     lead[topology.triangle_vertex] = topology.lead_face
     return SimplexMesh(P, topology.face_corner_verts, topology.face_offsets, lead,
@@ -214,12 +222,17 @@ def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W, corner_e
 
 
 def to_triangles(points, corner_verts, face_offsets, lead_face=None,
-                 method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN, corner_edge=None):
+                 method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN, corner_edge=None, refine=0,
+                 tolerance=None):
     """Simplex mesh -> triangulation (paper section 4).
 
     points: (S, 3) float; corner_verts (k,), face_offsets (f+1,) polygon faces.
     lead_face: optional (S,) from :func:`to_simplex`, to restore each triangle's first corner.
     corner_edge: optional (k,) edge id of every corner, when the caller has them.
+    refine: 0 (the paper's single pass) or at most this many Gauss-Newton iterations of
+    :func:`.refine.refine_triangulation`: the triangulation whose simplex mesh (this
+    method and w) is closest to ``points`` in least squares; tolerance: stop once the RMS
+    residual is this fraction of the diagonal. The triangles are the same either way.
     Raises :class:`MeshError` naming the problem and the offending elements.
     """
     check_method(method, w)
@@ -231,5 +244,10 @@ def to_triangles(points, corner_verts, face_offsets, lead_face=None,
     used[topology.face_corner_verts] = True
     P = check_points(np.where(used[:, None], P, 0.0), P.shape[0], "points")
     V = triangulation_points(P, topology, method, w, sharpen)
+    if refine:
+        from .refine import refine_triangulation  # refine builds on this module
+
+        V = refine_triangulation(P, topology, V0=V, iterations=refine, tolerance=tolerance, method=method, w=w,
+                                 sharpen=sharpen)[0]
     return Triangulation(V, topology.triangles, topology.triangle_vertex,
                          topology.dropped_vertices, topology)
