@@ -3,7 +3,7 @@
 import html
 import math
 
-COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd")
+COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e")
 
 
 def nice_ticks(lo, hi, count=5):

@@ -34,14 +34,16 @@ def run(*args):
         raise SystemExit(f"simplex_dual {' '.join(map(str, args))} failed with status {status}")
 
 
-def one_cycle(path, method, work, sampling="metro"):
-    """TM -> SM -> TM with ``method`` (converted once per method); distance from the original to the result."""
+def one_cycle(path, method, work, sampling="metro", refine=0):
+    """TM -> SM -> TM with ``method`` (converted once per method; the way back refined ``refine`` times);
+    distance from the original to the result."""
     stem = os.path.splitext(os.path.basename(path))[0]
-    simplex, back, result = (os.path.join(work, f"{stem}-{method}{suffix}")
-                             for suffix in ("-sm.ply", "-tm.ply", f"-{sampling}.json"))
-    if not os.path.exists(back):
+    simplex = os.path.join(work, f"{stem}-{method}-sm.ply")
+    back, result = (os.path.join(work, f"{stem}-{method}-r{refine}{suffix}") for suffix in ("-tm.ply", f"-{sampling}.json"))
+    if not os.path.exists(simplex):
         run("to-simplex", path, "-o", simplex, "--method", method)
-        run("to-triangles", simplex, "-o", back, "--method", method)
+    if not os.path.exists(back):
+        run("to-triangles", simplex, "-o", back, "--method", method, "--refine", refine)
     run("compare", path, back, "--sampling", sampling, "--json", result)
     return json.load(open(result))
 
@@ -96,6 +98,26 @@ def table_1(work):
     return lines
 
 
+REFINE = 3  # the documented count (docs/refine.md): the smallest that meets every judged number
+
+
+def refined(work):
+    """The refined inverse (--refine 3 on the way back): Table 1's meshes, Metro's samples."""
+    lines = [f"## Refined inverse: Table 1 with `--refine {REFINE}`", "",
+             f"The way back refined by {REFINE} Gauss-Newton iterations (docs/refine.md); the simplex mesh is the "
+             "paper's. Metro's samples on the original, ratios of its diagonal; gains over center of mass.", "",
+             "| mesh | | center of mass | tangent planes | refined | gain, tangent planes | gain, refined |",
+             "|---|---|---|---|---|---|---|"]
+    for name, (label, _) in PAPER.items():
+        path = os.path.join(MESHES, name)
+        com, ours, best = (one_cycle(path, m, work, refine=r) for m, r in
+                           (("center-of-mass", 0), ("tangent-planes", 0), ("tangent-planes", REFINE)))
+        for key in ("max", "mean", "rms"):
+            lines.append(f"| {label if key == 'max' else ''} | {key} | {com[key]:.6f} | {ours[key]:.6f} | "
+                         f"{best[key]:.6f} | {gain(com[key], ours[key]):.1f} % | {gain(com[key], best[key]):.1f} % |")
+    return lines
+
+
 def every_mesh(work):
     lines = ["## Maximum error on every mesh in shared/data/meshes",
              "",
@@ -123,12 +145,17 @@ def figure_6(work):
         out = os.path.join(work, f"brain-cycles-{method}.json")
         run("cycle", brain, "--cycles", 150, "--method", method, "--quiet", "--json", out)
         curves[method] = json.load(open(out))["cycles"]
+    out = os.path.join(work, "brain-cycles-refined.json")
+    run("cycle", brain, "--cycles", 150, "--refine", REFINE, "--quiet", "--json", out)
+    refined_curve = json.load(open(out))["cycles"]
     with open(os.path.join(DOCS, "figure6.svg"), "w") as svg:
         svg.write(line_plot_svg(
             {f"{m} (triangulations)": ([c["cycle"] for c in rows], [100 * c["triangulation_error"] for c in rows])
              for m, rows in curves.items()} |
             {f"{m} (simplex meshes)": ([c["cycle"] for c in rows], [100 * c["simplex_error"] for c in rows])
-             for m, rows in curves.items()},
+             for m, rows in curves.items()} |
+            {f"tangent-planes, refine {REFINE} (triangulations)": ([c["cycle"] for c in refined_curve],
+                                                                   [100 * c["triangulation_error"] for c in refined_curve])},
             "brain.ply: mean point-to-point error over cycles", "cycle", "% of bounding-box diagonal"))
     com, ours = curves["center-of-mass"][-1], curves["tangent-planes"][-1]
     ratio_t = com["triangulation_error"] / ours["triangulation_error"]
@@ -145,6 +172,11 @@ def figure_6(work):
                      f"{100 * c['simplex_error']:.4f} | {100 * o['simplex_error']:.4f} |")
     lines += ["", f"After 150 cycles center of mass is {ratio_t:.1f}x worse on the triangulations and "
                   f"{ratio_s:.1f}x worse on the simplex meshes (target: at least 3x).", "",
+              f"With `--refine {REFINE}` on the way back the triangulations drift "
+              f"{100 * refined_curve[-1]['triangulation_error']:.4f} % after 150 cycles "
+              f"({ours['triangulation_error'] / refined_curve[-1]['triangulation_error']:.0f}x less than the paper's "
+              "pass); the simplex meshes "
+              f"{100 * refined_curve[-1]['simplex_error']:.4f} %.", "",
               "![error over cycles](figure6.svg)"]
     return lines
 
@@ -235,7 +267,7 @@ def main():
         raise SystemExit(f"{MESHES} is not here: the paper's meshes are needed")
     os.makedirs(DOCS, exist_ok=True)
     with tempfile.TemporaryDirectory() as work:
-        sections = [table_1(work), figure_8(), every_mesh(work), figure_6(work)]
+        sections = [table_1(work), refined(work), figure_8(), every_mesh(work), figure_6(work)]
     sections.append(["## Timings (this machine: 2 cores)", "", "```"] + benchmark("core_speed.py") +
                     benchmark("blender_vs_dual_mesh.py") + benchmark("batch_throughput.py") + ["```"])
     header = ["# Results", "", "Generated by `make results` (tools/paper_results.py); do not edit by hand.",
