@@ -55,7 +55,8 @@ from ..core.mesh_files import degenerate_faces, duplicate_faces
 from .progress import Progress, cli_method, core_method
 
 PROG = "simplex_dual"
-CLI_METHODS = tuple(cli_method(m) for m in METHODS)  # the command line spells core.METHODS with '-'
+CLI_METHODS = tuple(cli_method(m) for m in METHODS)
+ENTRY = f"{__name__}:main"  # what a cluster's workers run (batch.cluster imports it there, in Blender's thread)  # the command line spells core.METHODS with '-'
 
 
 class UsageError(Exception):
@@ -347,7 +348,7 @@ def convert_command(args):
                 *(["--object", args.object] if args.object else []),
                 *(["--repair"] if args.repair else [])]
         return run_on_cluster(args.command, [source for source, _ in plan], [target for _, target in plan], rest,
-                              scheduler=args.scheduler, workers=args.workers, json_path=args.json)
+                              scheduler=args.scheduler, workers=args.workers, json_path=args.json, entry=ENTRY)
     method = core_method(args.method)
     inputs = [source for source, _ in plan]
     failed = 0
@@ -519,7 +520,7 @@ def report_command(args):
                 "--refine", str(args.refine),
                 *(["--quiet"] if args.quiet else []), *(["--repair"] if args.repair else [])]
         return run_on_cluster("report", args.inputs, args.output, rest, scheduler=args.scheduler,
-                              workers=args.workers, json_path=args.json)
+                              workers=args.workers, json_path=args.json, entry=ENTRY)
     good, failures = [], []
     for path in args.inputs:  # every input is read and validated before anything is written
         try:

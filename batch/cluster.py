@@ -39,6 +39,7 @@ ship Dask, and a worker must import Blender in its Blender thread, not while unp
 import atexit
 import contextlib
 import gc
+import importlib
 import io
 import json
 import os
@@ -125,8 +126,20 @@ def _blender_thread():
         return _blender
 
 
-def _load_blender():
-    """Import bpy in the calling (Blender) thread the first time; later calls find it in the module cache."""
+def entry_point(name):
+    """The command-line function named ``"package.module:function"``, imported here (in the Blender thread).
+
+    The driver names the command line it runs (``batch.cli`` passes its own ``main``) rather than
+    this module importing it: the engine runs whatever command line it is given, and the
+    import goes one way.
+    """
+    module, function = name.split(":")
+    return getattr(importlib.import_module(module), function)
+
+
+def _load_blender(entry):
+    """Import bpy, then the command line ``entry``, in the calling (Blender) thread the first time; later
+    calls find them in the module cache."""
     global BLENDER_LOADS
     if BLENDER_LOADS == 0:
         if "bpy" in sys.modules:
@@ -134,7 +147,7 @@ def _load_blender():
                                "run simplex_dual tasks on workers of their own")
         import bpy  # noqa: F401
 
-        from . import cli  # noqa: F401  (the command's modules too: a task's time is then its own work)
+        entry_point(entry)  # the command's modules too: a task's time is then its own work
         BLENDER_LOADS += 1
         # Registered after bpy's own exit hooks, so it runs before them (atexit is last in, first out).
         atexit.register(_end_blender_in_its_thread)
@@ -203,16 +216,17 @@ def _captured_output():
             texts[:] = [capture.read().decode("utf-8", "replace"), errors.getvalue()]
 
 
-def _in_blender_thread(source, work, *args, drop_line=None):
+def _in_blender_thread(entry, source, work, *args, drop_line=None):
     """Run ``work(*args) -> (status, value)`` in this process's Blender thread; returns a TaskResult.
 
+    ``entry``: the command line's entry point (:func:`entry_point`), loaded with Blender.
     ``drop_line``: a stdout line to leave out (a report part's own index path).
     """
     def job():
         with _captured_output() as texts:
             start = time.perf_counter()
             try:
-                _load_blender()
+                _load_blender(entry)
                 start = time.perf_counter()  # the time of the work, without the one Blender import
                 status, value = work(*args)
             except Exception as error:  # never a traceback: one line, as batch.cli.main does
@@ -228,18 +242,17 @@ def _in_blender_thread(source, work, *args, drop_line=None):
     return _blender_thread().call(job)
 
 
-def _main(argv):
-    from .cli import main  # loaded with Blender by _load_blender, in the Blender thread
-
-    return main(argv), None
+def _main(entry, argv):
+    return entry_point(entry)(argv), None  # loaded with Blender by _load_blender, in the Blender thread
 
 
-def run_command(command, source, argv):
-    """The task of one input: ``batch.cli.main([command, *argv])`` on this worker; a TaskResult for ``source``."""
-    return _in_blender_thread(source, _main, [command, *argv])
+def run_command(entry, command, source, argv):
+    """The task of one input: ``entry([command, *argv])`` (the command line's ``main``) on this worker;
+    a TaskResult for ``source``."""
+    return _in_blender_thread(entry, source, _main, entry, [command, *argv])
 
 
-def _report_part(path, folder, part, argv):
+def _report_part(entry, path, folder, part, argv):
     """``report`` on one input into a folder of its own (``part``), then its input's folder moved into ``folder``.
 
     Returns (exit status, the part's report.json dict or None). The report's index spans
@@ -248,10 +261,8 @@ def _report_part(path, folder, part, argv):
     """
     import shutil
 
-    from .cli import main
-
     try:
-        status = main(["report", path, "-o", part, *argv])
+        status = entry_point(entry)(["report", path, "-o", part, *argv])
         report = None
         listing = os.path.join(part, "report.json")
         if os.path.isfile(listing):
@@ -274,10 +285,10 @@ def _move_tree(source, target):
             os.replace(os.path.join(root, name), os.path.join(destination, name))
 
 
-def report_part(path, folder, part, argv):
+def report_part(entry, path, folder, part, argv):
     """Task: ``report`` on one input (see :func:`_report_part`); its index line is left out of its stdout."""
     index = os.path.join(os.path.abspath(part), "index.html")
-    return _in_blender_thread(path, _report_part, path, folder, part, argv, drop_line=index)
+    return _in_blender_thread(entry, path, _report_part, entry, path, folder, part, argv, drop_line=index)
 
 
 def ping():
@@ -580,9 +591,11 @@ def _write_json(json_path, summary):
 
 
 def run_on_cluster(command, inputs, plan_output, argv_rest, scheduler=None, workers=None, json_path=None,
-                   connect_timeout=CONNECT_TIMEOUT, quiet=False):
+                   connect_timeout=CONNECT_TIMEOUT, quiet=False, *, entry):
     """Run ``command`` with each input as one Dask task; returns the exit status (0, 1 or 2).
 
+    ``entry``: the command line every task runs, named ``"package.module:function"``
+    (``batch.cli`` passes its ``main``; see :func:`entry_point`).
     ``command``: 'to-simplex', 'to-triangles' or 'report'. ``inputs``: the input paths.
     ``plan_output``: for the conversions, the output path of each input, as the one-process
     plan names them (``batch.cli.plan_conversions``); for ``report``, the report folder.
@@ -655,8 +668,8 @@ def run_on_cluster(command, inputs, plan_output, argv_rest, scheduler=None, work
                 return _gather(client, futures, inputs, address, quiet, echo_stdout=json_path != "-", shown=shown)
 
             if command == "report":
-                results = _run_report(submit, gather, inputs, folder, argv_rest, token, echo_stdout=json_path != "-",
-                                      shown=shown)
+                results = _run_report(entry, submit, gather, inputs, folder, argv_rest, token,
+                                      echo_stdout=json_path != "-", shown=shown)
             else:
                 # Each task writes one file (-o FILE), which needs its folder; the one-process run
                 # makes -o DIR/ at its first write, so a folder made here and left empty is removed.
@@ -664,7 +677,7 @@ def run_on_cluster(command, inputs, plan_output, argv_rest, scheduler=None, work
                 for new_folder in made:
                     os.makedirs(new_folder, exist_ok=True)
                 try:
-                    results = gather([submit(run_command, k, command, source, [source, "-o", target, *argv_rest],
+                    results = gather([submit(run_command, k, entry, command, source, [source, "-o", target, *argv_rest],
                                              phase="task")
                                       for k, (source, target) in enumerate(zip(inputs, outputs))])
                 finally:
@@ -701,7 +714,7 @@ def run_on_cluster(command, inputs, plan_output, argv_rest, scheduler=None, work
 PART_PREFIX = ".simplex_dual-part-"  # DIR/.simplex_dual-part-RUN-K: one report task's own folder
 
 
-def _run_report(submit, gather, inputs, folder, argv_rest, token, echo_stdout, shown):
+def _run_report(entry, submit, gather, inputs, folder, argv_rest, token, echo_stdout, shown):
     """``report`` as one task per input, then one index over all of them, as the one-process run writes it.
 
     The merged report.json is the one-process run's: the parts' ``meshes`` in input order,
@@ -715,7 +728,7 @@ def _run_report(submit, gather, inputs, folder, argv_rest, token, echo_stdout, s
     os.makedirs(folder, exist_ok=True)
     parts = [os.path.join(folder, f"{PART_PREFIX}{token}-{k}") for k in range(len(inputs))]
     try:
-        futures = [submit(report_part, k, path, folder, part, argv_rest, phase="part")
+        futures = [submit(report_part, k, entry, path, folder, part, argv_rest, phase="part")
                    for k, (path, part) in enumerate(zip(inputs, parts))]
         results = gather(futures)
     finally:

@@ -36,6 +36,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from batch_throughput import inputs as folder_inputs  # noqa: E402  (the same 20 meshes)
 
+from simplex_dual.batch.cli import ENTRY  # noqa: E402
 from simplex_dual.batch.cluster import ping, run_command, run_on_cluster, write_worker_config  # noqa: E402
 
 OPTIONS = ["--method", "tangent-planes", "--w", repr(1 / 6)]
@@ -86,7 +87,7 @@ def timed_run(paths, out, **engine):
     start = time.perf_counter()
     with contextlib.redirect_stdout(sink), contextlib.redirect_stderr(sink):
         if engine:
-            status = run_on_cluster("to-simplex", paths, targets, OPTIONS, **engine)
+            status = run_on_cluster("to-simplex", paths, targets, OPTIONS, entry=ENTRY, **engine)
         else:
             from simplex_dual.batch.cli import main
 
@@ -110,7 +111,7 @@ def round_trip_ms(address, call, repeats):
 
 
 def trivial_command():
-    return run_command("to-simplex", "--help", ["--help"])
+    return run_command(ENTRY, "to-simplex", "--help", ["--help"])
 
 
 def main():

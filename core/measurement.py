@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .dual import TANGENT_PLANES, simplex_points, triangulation_points
+from .dual_geometry import TANGENT_PLANES, simplex_points, triangulation_points
 from .dual_topology import DualTopology
 from .geometry import norm, triangle_cross
 from .nearest import CorrespondingSurface

@@ -39,7 +39,7 @@ is always finite; when no halving of the step helps, iteration stops there.
 
 import numpy as np
 
-from .dual import CENTER_OF_MASS, TANGENT_PLANES, check_method, check_points, simplex_points, triangulation_points
+from .dual_geometry import CENTER_OF_MASS, TANGENT_PLANES, check_method, check_points, simplex_points, triangulation_points
 from .geometry import chunks, cross, dot, gather, vertex_normals
 from .tangent_planes import DEFAULT_SHARPEN, DEFAULT_W, KAPPA_MAX, KAPPA_MIN, normalized_weights
 

@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 from helpers import run_cli
 
+from simplex_dual.batch.cli import ENTRY
 from simplex_dual.batch.cluster import TEMPORARY_NAME, remove_stray_temporaries, run_on_cluster, write_worker_config
 from simplex_dual.core.generators import icosphere, open_cap, torus_grid, write_obj, write_ply
 
@@ -50,7 +51,7 @@ def driven(**kwargs):
     out, err = io.StringIO(), io.StringIO()
     start = time.perf_counter()
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        status = run_on_cluster(**kwargs)
+        status = run_on_cluster(entry=ENTRY, **kwargs)
     return status, out.getvalue(), err.getvalue(), time.perf_counter() - start
 
 
@@ -406,7 +407,7 @@ def test_a_worker_process_that_ran_blender_ends_cleanly(cluster, tmp_path):
     with cluster.client() as client:
         client.wait_for_workers(3, timeout=30)
         (address,) = [a for a, info in client.scheduler_info()["workers"].items() if info["name"] == "solo"]
-        result = client.submit(run_command, "to-simplex", ball, [ball, "-o", str(tmp_path / "sm.ply")],
+        result = client.submit(run_command, ENTRY, "to-simplex", ball, [ball, "-o", str(tmp_path / "sm.ply")],
                                workers=[address], pure=False).result()
     assert result.status == 0 and result.blender_loads == 1 and os.path.isfile(tmp_path / "sm.ply")
     solo.send_signal(signal.SIGTERM)
