@@ -15,19 +15,20 @@ import bpy
 def link_source(result, source, settings):
     """Record on ``result`` that it was converted from ``source`` with ``settings``.
 
-    ``settings``: mapping with ``direction`` (``"to_simplex"``/``"to_triangles"``),
-    ``method`` (core spelling, e.g. ``"tangent_planes"``) and ``w`` (float). Stores the
-    pointer (``result.simplex_dual.source``) and the custom properties
-    ``simplex_dual_source`` (the source's name at conversion time), ``simplex_dual_direction``,
-    ``simplex_dual_method`` and ``simplex_dual_w``. ``source`` may be removed afterwards
-    (Replace Original): the pointer then reads ``None``.
+    ``settings``: what repeats the conversion (``operators.update``): ``direction``
+    (``"to_simplex"``/``"to_triangles"``), ``method`` (core spelling, e.g.
+    ``"tangent_planes"``), ``w``, ``refine``, ``use_evaluated``; each is stored as the custom
+    property ``simplex_dual_<key>``, with ``simplex_dual_source`` (the source's name at
+    conversion time) and, where the interface registered it, the pointer
+    ``result.simplex_dual.source``. ``source`` may be removed afterwards (Replace Original):
+    the pointer then reads ``None``.
     """
-    result.simplex_dual.source = source
-    result.simplex_dual.linked = True
+    if hasattr(result, "simplex_dual"):  # the pointer property the interface registers
+        result.simplex_dual.source = source
+        result.simplex_dual.linked = True
     result["simplex_dual_source"] = source.name
-    result["simplex_dual_direction"] = str(settings["direction"])
-    result["simplex_dual_method"] = str(settings["method"])
-    result["simplex_dual_w"] = float(settings["w"])
+    for key, value in settings.items():
+        result[f"simplex_dual_{key}"] = value
 
 
 def source_of(result):

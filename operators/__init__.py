@@ -2,9 +2,9 @@
 
 import bpy
 
-from . import color, convert, inspect, modifier, problems
+from . import color, convert, inspect, modifier, problems, update
 
-CLASSES = convert.CLASSES + problems.CLASSES + inspect.CLASSES + color.CLASSES + modifier.CLASSES
+CLASSES = convert.CLASSES + problems.CLASSES + inspect.CLASSES + color.CLASSES + modifier.CLASSES + update.CLASSES
 
 
 def register():

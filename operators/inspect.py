@@ -1,4 +1,8 @@
-"""Inspection operators: select non-manifold elements, the round-trip check."""
+"""Inspection operators: select non-manifold elements, the round-trip check.
+
+Both work from Object Mode and from mesh Edit Mode, as Blender's own inspection does; in Edit
+Mode they read the mesh as it is being edited (the edit mesh is flushed to the mesh first).
+"""
 
 import bpy
 
@@ -7,10 +11,37 @@ from ..blender.nearest import surface_distance
 from ..blender.problems import remember_indices
 from ..blender.statistics import statistics_of
 from ..core import round_trip_of_arrays
-from .options import CORE_METHOD, ActiveMeshInObjectMode, JobOperator
+from .convert import current_mesh
+from .options import CORE_METHOD, JobOperator, refuse
 
 
-class OBJECT_OT_simplex_dual_select_non_manifold(ActiveMeshInObjectMode, bpy.types.Operator):
+class ActiveMeshInObjectOrEditMode:
+    """Operator mixin: runs on the active mesh object, in Object Mode or in its Edit Mode."""
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        if obj is None:
+            return refuse(cls, "No active object: click a mesh object first")
+        if obj.type != "MESH":
+            return refuse(cls, f"The active object, {obj.name}, is not a mesh")
+        if context.mode not in ("OBJECT", "EDIT_MESH"):
+            return refuse(cls, "Switch to Object Mode or mesh Edit Mode first")
+        return True
+
+
+
+
+# Blender's Select Non-Manifold with these options selects what our statistics name (checked
+# in tests/blender/test_edit_mode.py): edges with more than two faces (multi face), edges between
+# faces of opposite orientation (non contiguous), and in vertex mode the vertices where separate
+# fans of faces meet (a bowtie). Boundaries are not problems for the dual (open meshes convert),
+# and loose edges are outside the statistics (they have no faces), so both are left out.
+BLENDER_NON_MANIFOLD = dict(extend=False, use_boundary=False, use_wire=False, use_multi_face=True,
+                            use_non_contiguous=True)
+
+
+class OBJECT_OT_simplex_dual_select_non_manifold(ActiveMeshInObjectOrEditMode, bpy.types.Operator):
     """Select the non-manifold or inconsistently oriented elements of the active mesh in Edit Mode"""
 
     bl_idname = "object.simplex_dual_select_non_manifold"
@@ -19,14 +50,29 @@ class OBJECT_OT_simplex_dual_select_non_manifold(ActiveMeshInObjectMode, bpy.typ
 
     def execute(self, context):
         obj = context.active_object
+        editing = obj.mode == "EDIT"
+        if editing:  # the statistics read the mesh data: leaving Edit Mode writes it (and comes back below)
+            bpy.ops.object.mode_set(mode="OBJECT")
         stats = statistics_of(obj)
         if stats["problem_edges"].size:
-            remember_indices(obj, "EDGE", stats["problem_edges"], "non-manifold or inconsistently oriented edges")
+            domain, indices, what = "EDGE", stats["problem_edges"], "non-manifold or inconsistently oriented edges"
         elif stats["problem_vertices"].size:
-            remember_indices(obj, "VERT", stats["problem_vertices"], "non-manifold vertices")
+            domain, indices, what = "VERT", stats["problem_vertices"], "non-manifold vertices"
         else:
+            if editing:
+                bpy.ops.object.mode_set(mode="EDIT")
             self.report({"INFO"}, f"{obj.name} has no non-manifold elements")
             return {"CANCELLED"}
+        bpy.ops.object.mode_set(mode="EDIT")
+        bpy.ops.mesh.select_mode(type=domain)
+        bpy.ops.mesh.select_all(action="DESELECT")
+        bpy.ops.mesh.select_non_manifold(use_verts=domain == "VERT", **BLENDER_NON_MANIFOLD)
+        selected = obj.data.total_edge_sel if domain == "EDGE" else obj.data.total_vert_sel
+        if selected == len(indices):
+            self.report({"INFO"}, f"Selected {selected}: {what}")
+            return {"FINISHED"}
+        # Blender's rules differ on this mesh (never seen in the tests): select our own elements.
+        remember_indices(obj, domain, indices, what)
         return bpy.ops.mesh.simplex_dual_select_problems()
 
 
@@ -48,7 +94,7 @@ def round_trip_work(points, corner_verts, face_offsets, method, w):
     return work
 
 
-class OBJECT_OT_simplex_dual_round_trip(ActiveMeshInObjectMode, JobOperator, bpy.types.Operator):
+class OBJECT_OT_simplex_dual_round_trip(ActiveMeshInObjectOrEditMode, JobOperator, bpy.types.Operator):
     """Convert the active mesh to its dual and back and measure how far its surface moved (Esc cancels)"""
 
     bl_idname = "object.simplex_dual_round_trip"
@@ -58,7 +104,11 @@ class OBJECT_OT_simplex_dual_round_trip(ActiveMeshInObjectMode, JobOperator, bpy
         obj = context.active_object
         settings = context.scene.simplex_dual
         self.subject, self.checked = obj.name, obj
-        points, corner_verts, offsets = mesh_points(obj.data), *mesh_polygons(obj.data)
+        mesh, release = current_mesh(obj, None, False)  # in Edit Mode a copy of the edit mesh
+        try:
+            points, corner_verts, offsets = mesh_points(mesh), *mesh_polygons(mesh)
+        finally:
+            release()
         return round_trip_work(points, corner_verts, offsets, CORE_METHOD[settings.method], settings.w)
 
     def finish(self, context, summary):

@@ -1,6 +1,6 @@
 """The interface: the sidebar panel, menu entries and the scene settings they share with the operators."""
 
-from . import menus, node_menu, panel, properties
+from . import live, menus, node_menu, panel, properties
 
 
 def register():
@@ -8,9 +8,11 @@ def register():
     panel.register()
     menus.register()
     node_menu.register()
+    live.register()
 
 
 def unregister():
+    live.unregister()
     node_menu.unregister()
     menus.unregister()
     panel.unregister()

@@ -14,6 +14,7 @@ from ..blender.problems import problem_of
 from ..blender.source_link import source_of
 from ..blender.statistics import statistics_of
 from ..operators.options import CONVERSION_OPTION_NAMES, draw_convert_options
+from ..operators.update import live_source
 
 KIND_LABEL = {"triangulation": "Triangulation", "simplex": "Simplex Mesh", "other": "Neither"}
 HANDLERS = (  # (bpy.app.handlers list name, persistent handler)
@@ -75,6 +76,10 @@ class VIEW3D_PT_simplex_dual_conversion(SimplexDualSubPanel, bpy.types.Panel):
         for direction, text in (("TO_SIMPLEX", "Live Simplex"), ("TO_TRIANGLES", "Live Triangles")):
             op = row.operator("object.simplex_dual_add_modifier", text=text, icon="MODIFIER")
             op.direction, op.method, op.w = direction, settings.method, settings.w
+        if live_source(obj) is not None:  # a result of To Simplex Mesh or To Triangulation, its source alive
+            row = layout.row(align=True)
+            row.operator("object.simplex_dual_update", icon="FILE_REFRESH")
+            row.prop(obj.simplex_dual, "auto_update", toggle=True)
         if problem_of(obj):
             row = layout.row(align=True)
             row.operator("mesh.simplex_dual_select_problems", icon="RESTRICT_SELECT_OFF")

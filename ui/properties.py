@@ -9,6 +9,14 @@ from bpy.props import BoolProperty, FloatProperty, FloatVectorProperty, IntPrope
 from ..operators.options import ConversionOptions
 
 
+def auto_update_changed(link):
+    """Turning Auto Update on brings the result in step at once (the source may have changed since)."""
+    from .live import schedule
+
+    if link.auto_update and isinstance(link.id_data, bpy.types.Object):
+        schedule(link.id_data)
+
+
 def is_mesh(_self, obj):
     return obj.type == "MESH"
 
@@ -40,6 +48,10 @@ class SimplexDualObject(bpy.types.PropertyGroup):
     source: PointerProperty(name="Source", type=bpy.types.Object,
                             description="The object this mesh was converted from")
     linked: BoolProperty(name="Linked", description="The source was recorded as a pointer (it may be deleted since)")
+    auto_update: BoolProperty(name="Auto Update", default=False, update=lambda self, context: auto_update_changed(self),
+                              description="Convert the source again whenever its geometry changes (after a short "
+                                          "pause, and once it leaves Edit Mode), keeping this result in step. "
+                                          "Off by default")
     overlay: BoolProperty(name="Overlay", description="This object is shown on top of its source")
     saved_matrix: FloatVectorProperty(name="Saved Transform", size=16)
     saved_color: FloatVectorProperty(name="Saved Color", size=4, subtype="COLOR", min=0.0, max=1.0,

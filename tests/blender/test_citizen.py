@@ -187,7 +187,7 @@ def test_grayed_out_operators_say_why(scene, idname):
     with pytest.raises(RuntimeError, match="Camera, is not a mesh"):
         operator()
     select_only(mesh_object("Ball", *icosphere(1)))
-    bpy.ops.object.mode_set(mode="EDIT")
+    bpy.ops.object.mode_set(mode="SCULPT")  # Edit Mode is fine for the round trip and the selection
     with pytest.raises(RuntimeError, match="Switch to Object Mode"):
         operator()
 
