@@ -34,6 +34,7 @@ from ..blender.file_io import (
     check_writable,
     imported_mesh,
     read_mesh_arrays,
+    read_polygon_mesh,
     same_file,
     write_mesh,
     write_text,
@@ -51,6 +52,7 @@ from ..core import (
     mesh_statistics,
     simplex_geometry,
 )
+from ..core.attributes import attribute_table
 from ..core.mesh_files import degenerate_faces, duplicate_faces
 from .progress import Progress, cli_method, core_method
 
@@ -490,9 +492,14 @@ def inspect_arrays(points, corner_verts, face_offsets):
 def inspect_command(args):
     check_inputs([args.input])
     check_json_target(args, [args.input])
-    notes = []
-    points, cv, offsets, _ = read_arrays(args.input, args.object, repair=args.repair, notes=notes, strict=False)
+    try:
+        mesh, notes = read_polygon_mesh(args.input, args.object, repair=args.repair, strict=False)
+    except (FileError, MeshError) as error:
+        raise about(args.input, error, not args.repair) from None
+    points, cv, offsets = mesh.points, mesh.corner_verts, mesh.face_offsets
     stats = {"input": args.input, **inspect_arrays(points, cv, offsets)}
+    stats["attributes"] = [{"name": name, "domain": domain, "data_type": data_type}
+                           for name, domain, data_type in attribute_table(mesh.attributes)]
     stats["degenerate_faces"] = int(degenerate_faces(cv, offsets).size)
     stats["duplicate_faces"] = int(len(duplicate_faces(cv, offsets))) if not stats["degenerate_faces"] else None
     if args.repair:

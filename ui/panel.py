@@ -9,6 +9,7 @@ registered here keep the caches honest across edits and file loads.
 import bpy
 
 from ..blender import problems, statistics
+from ..blender.attributes import attribute_summary
 from ..blender.coloring import FIELDS
 from ..blender.problems import problem_of
 from ..blender.source_link import source_of
@@ -94,6 +95,7 @@ class VIEW3D_PT_simplex_dual_inspection(SimplexDualSubPanel, bpy.types.Panel):
         settings = context.scene.simplex_dual
         if context.mode == "OBJECT":
             draw_statistics(layout, statistics_of(obj))
+            draw_attributes(layout, obj)
         layout.operator("object.simplex_dual_round_trip", icon="FILE_REFRESH")
         if settings.check_target == obj:
             col = layout.column(align=True)
@@ -128,6 +130,19 @@ STATISTICS_ROWS = (("Vertices", "vertices"), ("Edges", "edges"), ("Faces", "face
                    ("Non-Manifold Edges", "non_manifold_edges"),
                    ("Non-Manifold Vertices", "non_manifold_vertices"),
                    ("Loose Vertices", "loose_vertices"))
+
+
+def draw_attributes(layout, obj):
+    """What the mesh carries across a conversion: UV maps, colors, vertex groups, shape keys, attributes."""
+    carried = attribute_summary(obj.data, obj)
+    if not carried:
+        return
+    box = layout.box()
+    box.label(text=f"Carried Across ({len(carried)})", icon="GROUP_VERTEX")
+    grid = box.grid_flow(columns=2, even_columns=False, align=True)
+    for name, domain, data_type, kind in carried:
+        grid.label(text=name)
+        grid.label(text=f"{kind.title()}, {domain.title()} {data_type.replace('_', ' ').title()}")
 
 
 def draw_statistics(layout, stats):

@@ -52,3 +52,23 @@ def test_a_cluster_summary_needs_a_cluster(tmp_path):
     result = run_cli("to-simplex", tmp_path / "ball.ply", "-o", f"{tmp_path}/out/", "--json", "-")
     assert result.returncode == 2 and "--json goes with --scheduler or --workers" in result.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_inspect_lists_the_attributes_a_file_carries(tmp_path):
+    import json
+
+    import numpy as np
+
+    from simplex_dual.core import face_offsets_of_triangles
+    from simplex_dual.core.attributes import Attribute, PolygonMesh
+    from simplex_dual.core.generators import icosphere
+    from simplex_dual.core.mesh_files import write_mesh
+
+    V, F = icosphere(1)
+    attributes = {"temperature": Attribute("POINT", "FLOAT", np.arange(len(V), dtype=np.float32)),
+                  "part": Attribute("FACE", "INT", np.arange(len(F), dtype=np.int32) % 2)}
+    write_mesh(str(tmp_path / "ball.ply"), PolygonMesh(V, F.ravel(), face_offsets_of_triangles(len(F)), None, attributes))
+    out = run_cli("inspect", tmp_path / "ball.ply", "--json", "-")
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout)["attributes"] == [{"name": "temperature", "domain": "POINT", "data_type": "FLOAT"},
+                                                    {"name": "part", "domain": "FACE", "data_type": "INT"}]
