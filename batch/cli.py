@@ -57,8 +57,8 @@ from ..core.mesh_files import degenerate_faces, duplicate_faces
 from .progress import Progress, cli_method, core_method
 
 PROG = "simplex_dual"
-CLI_METHODS = tuple(cli_method(m) for m in METHODS)
-ENTRY = f"{__name__}:main"  # what a cluster's workers run (batch.cluster imports it there, in Blender's thread)  # the command line spells core.METHODS with '-'
+CLI_METHODS = tuple(cli_method(m) for m in METHODS)  # the command line spells core.METHODS with '-'
+ENTRY = f"{__name__}:main"  # what a cluster's workers run (batch.cluster imports it there, in Blender's thread)
 
 
 class UsageError(Exception):

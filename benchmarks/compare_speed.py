@@ -18,7 +18,6 @@ import contextlib
 import io
 import os
 import resource
-import sys
 import tempfile
 import time
 

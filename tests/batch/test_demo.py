@@ -7,6 +7,7 @@ import subprocess
 import sys
 
 from helpers import ROOT
+
 from simplex_dual.core.generators import icosphere, write_ply
 
 
@@ -41,9 +42,8 @@ def test_launcher_without_bpy_says_so_in_one_line(tmp_path):
     """A Python without Blender's module (the system's) gets one line, not a traceback."""
     env = {"PATH": os.environ["PATH"], "PYTHONPATH": os.environ["SIMPLEX_DUAL_IMPORT_PATH"],
            "SIMPLEX_DUAL_NO_BPY": "1"}
-    code = ("import sys, runpy; sys.path.insert(0, %r); import conftest; "
-            "sys.argv = ['simplex_dual', 'inspect', 'x.ply']; runpy.run_module('simplex_dual', run_name='__main__')"
-            % str(ROOT / "tests"))
+    code = (f"import sys, runpy; sys.path.insert(0, {str(ROOT / 'tests')!r}); import conftest; "
+            "sys.argv = ['simplex_dual', 'inspect', 'x.ply']; runpy.run_module('simplex_dual', run_name='__main__')")
     result = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True,
                             timeout=120)
     assert result.returncode == 1
