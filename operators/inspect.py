@@ -12,25 +12,7 @@ from ..blender.problems import remember_indices
 from ..blender.statistics import statistics_of
 from ..core import round_trip_of_arrays
 from .convert import current_mesh
-from .options import CORE_METHOD, JobOperator, refuse
-
-
-class ActiveMeshInObjectOrEditMode:
-    """Operator mixin: runs on the active mesh object, in Object Mode or in its Edit Mode."""
-
-    @classmethod
-    def poll(cls, context):
-        obj = context.active_object
-        if obj is None:
-            return refuse(cls, "No active object: click a mesh object first")
-        if obj.type != "MESH":
-            return refuse(cls, f"The active object, {obj.name}, is not a mesh")
-        if context.mode not in ("OBJECT", "EDIT_MESH"):
-            return refuse(cls, "Switch to Object Mode or mesh Edit Mode first")
-        return True
-
-
-
+from .options import CORE_METHOD, ActiveMeshInObjectOrEditMode, JobOperator
 
 # Blender's Select Non-Manifold with these options selects what our statistics name (checked
 # in tests/blender/test_edit_mode.py): edges with more than two faces (multi face), edges between

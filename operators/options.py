@@ -70,8 +70,12 @@ def refuse(cls, message):
     return False
 
 
-class ActiveMeshInObjectMode:
-    """Operator mixin: runs on the active mesh object, in Object Mode."""
+class ActiveMeshOperator:
+    """Operator mixin: runs on the active mesh object, in one of the context modes ``modes``."""
+
+    modes = ("OBJECT",)
+    MODE_HINTS = {("OBJECT",): "Switch to Object Mode first",
+                  ("OBJECT", "EDIT_MESH"): "Switch to Object Mode or mesh Edit Mode first"}
 
     @classmethod
     def poll(cls, context):
@@ -80,9 +84,19 @@ class ActiveMeshInObjectMode:
             return refuse(cls, "No active object: click a mesh object first")
         if obj.type != "MESH":
             return refuse(cls, f"The active object, {obj.name}, is not a mesh")
-        if context.mode != "OBJECT":
-            return refuse(cls, "Switch to Object Mode first")
+        if context.mode not in cls.modes:
+            return refuse(cls, cls.MODE_HINTS[cls.modes])
         return True
+
+
+class ActiveMeshInObjectMode(ActiveMeshOperator):
+    """Operator mixin: runs on the active mesh object, in Object Mode."""
+
+
+class ActiveMeshInObjectOrEditMode(ActiveMeshOperator):
+    """Operator mixin: runs on the active mesh object, in Object Mode or in its Edit Mode."""
+
+    modes = ("OBJECT", "EDIT_MESH")
 
 
 # Callables (event, fraction, text), event "begin", "update" or "end", told of every

@@ -8,6 +8,8 @@ from simplex_dual.core.generators import icosphere, open_cap
 
 bpy = pytest.importorskip("bpy")
 
+from scene_helpers import select_only  # noqa: E402  (after bpy is known to import)
+
 DOMAIN_SIZE = {"POINT": "vertices", "EDGE": "edges", "FACE": "polygons", "CORNER": "loops"}
 CUSTOM = [  # (name, domain, data type): custom attributes on all four domains, every data type
     ("point_float", "POINT", "FLOAT"), ("point_quaternion", "POINT", "QUATERNION"),
@@ -76,13 +78,6 @@ def rich_object(installed, name, V, F, loose=0, seed=0):
     key.data.foreach_set("co", co * 1.2)
     key.slider_min, key.slider_max, key.value, key.vertex_group = -0.5, 2.0, 0.3, "Weights"
     return obj
-
-
-def select_only(obj):
-    for other in bpy.context.selected_objects:
-        other.select_set(False)
-    obj.select_set(True)
-    bpy.context.view_layer.objects.active = obj
 
 
 def weights_of(obj):

@@ -16,15 +16,9 @@ from simplex_dual.core.generators import icosphere
 
 bpy = pytest.importorskip("bpy")
 
+from scene_helpers import mesh_object, select_only  # noqa: E402  (after bpy is known to import)
+
 BAD = (np.eye(3).tolist() + [[0, 0, 0], [0, -1, 0]], [(3, 0, 1), (0, 3, 2), (3, 0, 4)])  # an edge with 3 faces
-
-
-def mesh_object(name, V, faces):
-    mesh = bpy.data.meshes.new(name)
-    mesh.from_pydata([tuple(v) for v in V], [], [tuple(int(i) for i in f) for f in faces])
-    obj = bpy.data.objects.new(name, mesh)
-    bpy.context.scene.collection.objects.link(obj)
-    return obj
 
 
 def big_sphere(installed, level=7):
@@ -34,14 +28,6 @@ def big_sphere(installed, level=7):
     obj = bpy.data.objects.new("Big", mesh)
     bpy.context.scene.collection.objects.link(obj)
     return obj
-
-
-def select_only(*objects):
-    for obj in bpy.context.selected_objects:
-        obj.select_set(False)
-    for obj in objects:
-        obj.select_set(True)
-    bpy.context.view_layer.objects.active = objects[0]
 
 
 def fail_to_convert(obj):

@@ -12,6 +12,8 @@ from simplex_dual.core.generators import icosphere, open_cap, torus_grid, two_co
 
 bpy = pytest.importorskip("bpy")
 
+from scene_helpers import select_only  # noqa: E402  (after bpy is known to import)
+
 RELATIVE_TOLERANCE = 1e-5  # of the bounding-box diagonal, as the issue asks
 
 
@@ -197,13 +199,6 @@ def simplex_attributes(mesh):
         attribute.data.foreach_get("value", values)
         out[name] = (attribute.domain, values)
     return out
-
-
-def select_only(obj):
-    for other in bpy.context.selected_objects:
-        other.select_set(False)
-    obj.select_set(True)
-    bpy.context.view_layer.objects.active = obj
 
 
 @pytest.mark.parametrize("mesh", ["closed", "open"])

@@ -7,21 +7,7 @@ from simplex_dual.core.generators import icosphere, open_cap, torus_grid, two_co
 
 bpy = pytest.importorskip("bpy")
 
-
-def mesh_object(name, V, faces):
-    mesh = bpy.data.meshes.new(name)
-    mesh.from_pydata([tuple(v) for v in V], [], [tuple(int(i) for i in f) for f in faces])
-    obj = bpy.data.objects.new(name, mesh)
-    bpy.context.scene.collection.objects.link(obj)
-    return obj
-
-
-def select_only(*objects):
-    for obj in bpy.context.selected_objects:
-        obj.select_set(False)
-    for obj in objects:
-        obj.select_set(True)
-    bpy.context.view_layer.objects.active = objects[0]
+from scene_helpers import mesh_object, select_only  # noqa: E402  (after bpy is known to import)
 
 
 def faces_of(obj):
