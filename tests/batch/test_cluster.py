@@ -395,6 +395,15 @@ def test_a_scheduler_going_away_mid_run_is_one_line(fault_cluster, tmp_path):
     assert seconds < 30
 
 
+def blender_version():
+    import bpy
+
+    return bpy.app.version
+
+
+@pytest.mark.skipif("blender_version() < (4, 3)",
+                    reason="bpy 4.2 as a module crashes in its own exit handlers once a class stayed registered "
+                    "(Makefile, test-min): its workers' results are whole, their exit status is not")
 def test_a_worker_process_that_ran_blender_ends_cleanly(cluster, tmp_path):
     """Blender's exit steps run in its own thread: SIGTERM ends a worker with status 0, not SIGSEGV at exit."""
     from simplex_dual.batch.cluster import run_command

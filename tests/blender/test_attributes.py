@@ -20,6 +20,9 @@ CUSTOM = [  # (name, domain, data type): custom attributes on all four domains, 
     ("corner_vector", "CORNER", "FLOAT_VECTOR"), ("Corner Paint", "CORNER", "BYTE_COLOR"),
     ("point_float2", "POINT", "FLOAT2"),
 ]
+# Every data type this Blender has (INT16_2D came in 4.3; the manifest claims 4.2).
+BLENDER_TYPES = {item.identifier for item in bpy.types.Attribute.bl_rna.properties["data_type"].enum_items}
+CUSTOM = [(name, domain, data_type) for name, domain, data_type in CUSTOM if data_type in BLENDER_TYPES]
 
 
 def random_values(installed, data_type, n, rng):
@@ -52,7 +55,10 @@ def rich_object(installed, name, V, F, loose=0, seed=0):
                  "Second UV": Attribute("CORNER", "FLOAT2", rng.random((n["CORNER"], 2)).astype(np.float32))})
     mesh.uv_layers.active = mesh.uv_layers["Second UV"]
     mesh.uv_layers["UVMap"].active_render = True
-    mesh.uv_layers["UVMap"].pin_ensure()
+    if hasattr(mesh.uv_layers["UVMap"], "pin_ensure"):
+        mesh.uv_layers["UVMap"].pin_ensure()
+    else:  # Blender 4.2 has no pin_ensure; the pin layer is a plain attribute there
+        mesh.attributes.new(".pn.UVMap", "BOOLEAN", "CORNER")
     mesh.attributes[".pn.UVMap"].data.foreach_set("value", rng.random(n["CORNER"]) < 0.2)
     mesh.edges.foreach_set("use_seam", rng.random(n["EDGE"]) < 0.2)
     mesh.edges.foreach_set("use_edge_sharp", rng.random(n["EDGE"]) < 0.1)
@@ -116,7 +122,8 @@ def test_everything_goes_there_and_back_exactly(scene, installed, case):
     source = rich_object(installed, "Rich", V, F, loose=3 if case == "loose" else 0)
     read = installed.blender.attributes.read_attributes
     before, skipped = read(source.data)
-    assert not skipped and {"UVMap", "uv_seam", "sharp_edge", "sharp_face", "material_index", ".pn.UVMap"} <= set(before)
+    seam = "uv_seam" if bpy.app.version >= (5, 0) else ".uv_seam"   # Blender's own name for the seams
+    assert not skipped and {"UVMap", seam, "sharp_edge", "sharp_face", "material_index", ".pn.UVMap"} <= set(before)
     groups_before, keys_before = weights_of(source), shape_keys_of(source.data)
 
     simplex, back = to_simplex_and_back(source)
@@ -125,7 +132,7 @@ def test_everything_goes_there_and_back_exactly(scene, installed, case):
     carried, _ = read(simplex.data)
     assert not simplex.data.validate(verbose=False)
     assert {layer.name for layer in simplex.data.uv_layers} >= {"UVMap", "Second UV"}
-    assert carried["UVMap"].domain == "CORNER" and carried["uv_seam"].domain == "EDGE"
+    assert carried["UVMap"].domain == "CORNER" and carried[seam].domain == "EDGE"
     assert carried["simplex:material_index"].domain == "POINT" and carried["material_index"].domain == "FACE"
     assert set(np.unique(carried["material_index"].values)) == {0, 1}            # both materials render
     assert carried["simplex:sharp_face"].domain == "POINT" and carried["sharp_face"].domain == "FACE"
