@@ -113,8 +113,8 @@ def refined(work):
         com, ours, best = (one_cycle(path, m, work, refine=r) for m, r in
                            (("center-of-mass", 0), ("tangent-planes", 0), ("tangent-planes", REFINE)))
         for key in ("max", "mean", "rms"):
-            lines.append(f"| {label if key == 'max' else ''} | {key} | {com[key]:.6f} | {ours[key]:.6f} | "
-                         f"{best[key]:.6f} | {gain(com[key], ours[key]):.1f} % | {gain(com[key], best[key]):.1f} % |")
+            lines.append(f"| {label if key == 'max' else ''} | {key} | {com[key]:.3e} | {ours[key]:.3e} | "
+                         f"{best[key]:.3e} | {gain(com[key], ours[key]):.1f} % | {gain(com[key], best[key]):.1f} % |")
     return lines
 
 
