@@ -1,7 +1,9 @@
 """The operators end to end against Blender's Geometry Nodes Dual Mesh node (C++, center of mass).
 
 One process, the installed extension zip (dist/), a 327,680-triangle icosphere
-(Blender's primitive, subdivisions 8). Medians of 7 runs; the ratio is ours / node.
+(Blender's primitive, subdivisions 8). The machine may be shared and loaded, so the ratio is
+the median of paired ratios: each operator run is timed between two node evaluations and
+divided by their mean (REPEATS pairs, interleaved); the times printed are medians.
 The last line times the installed core alone on the same arrays: the floor under the
 operators, whatever the Blender side costs.
 
@@ -20,7 +22,7 @@ import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 from timing import median_seconds  # noqa: E402
 
-REPEATS = 7
+REPEATS = 9
 
 
 def dual_mesh_node_group():
@@ -34,33 +36,57 @@ def dual_mesh_node_group():
     return tree
 
 
-def node_seconds(obj, tree):
-    """Median time for the depsgraph to evaluate the Dual Mesh modifier on ``obj``."""
-    modifier = obj.modifiers.new("Dual", "NODES")
-    modifier.node_group = tree
-    seconds = median_seconds(lambda: len(obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).data.polygons),
-                             REPEATS, setup=obj.data.update)
-    obj.modifiers.remove(modifier)
+def node_evaluation(obj, tree):
+    """A callable timing one depsgraph evaluation of the Dual Mesh modifier on ``obj`` (added and
+    removed around it, so the operator in between sees the plain mesh)."""
+    import time
+
+    def seconds():
+        modifier = obj.modifiers.new("Dual", "NODES")
+        modifier.node_group = tree
+        obj.data.update()
+        start = time.perf_counter()
+        len(obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).data.polygons)
+        elapsed = time.perf_counter() - start
+        obj.modifiers.remove(modifier)
+        bpy.context.evaluated_depsgraph_get().update()
+        return elapsed
     return seconds
 
 
-def operator_seconds(obj, operator):
-    """Median time of ``operator`` on ``obj`` alone; returns (seconds, last result object)."""
+def operator_run(obj, operator):
+    """A callable timing one ``operator`` run on ``obj`` alone (the previous result removed first);
+    returns (callable, list of the result objects, the last one kept)."""
+    import time
+
     results = []
 
-    def setup():
+    def seconds():
         while results:
             bpy.data.objects.remove(results.pop())
         for other in bpy.context.selected_objects:
             other.select_set(False)
         obj.select_set(True)
         bpy.context.view_layer.objects.active = obj
-
-    def call():
+        start = time.perf_counter()
         operator(use_evaluated=False)
+        elapsed = time.perf_counter() - start
         results.append(bpy.context.active_object)
+        return elapsed
+    return seconds, results
 
-    return median_seconds(call, REPEATS, setup=setup), results[-1]
+
+def paired(obj, tree, operator):
+    """(median node s, median operator s, median of paired ratios, last result object)."""
+    node, (ours, results) = node_evaluation(obj, tree), operator_run(obj, operator)
+    node(), ours()  # warm up: first touches of fresh memory are page faults, not the algorithm
+    node_times, our_times, ratios = [], [], []
+    for _ in range(REPEATS):
+        before, mine, after = node(), ours(), node()
+        node_times += [before, after]
+        our_times.append(mine)
+        ratios.append(2.0 * mine / (before + after))
+    return float(np.median(node_times)), float(np.median(our_times)), float(np.median(ratios)), results[-1]
 
 
 def core_seconds(sphere, simplex):
@@ -86,18 +112,16 @@ def main():
     sphere = bpy.context.active_object
     tree = dual_mesh_node_group()
     print(f"icosphere: {len(sphere.data.polygons):,} triangles")
-    node_tm = node_seconds(sphere, tree)
-    ours_tm, simplex = operator_seconds(sphere, bpy.ops.object.to_simplex_mesh)
+    node_tm, ours_tm, ratio_tm, simplex = paired(sphere, tree, bpy.ops.object.to_simplex_mesh)
     print(f"triangulation -> simplex: Dual Mesh node {node_tm:.3f} s, object.to_simplex_mesh (tangent planes) "
-          f"{ours_tm:.3f} s, ratio {ours_tm / node_tm:.2f}")
-    node_sm = node_seconds(simplex, tree)
-    ours_sm, _ = operator_seconds(simplex, bpy.ops.object.to_triangulation)
+          f"{ours_tm:.3f} s, median paired ratio {ratio_tm:.2f}")
+    node_sm, ours_sm, ratio_sm, _ = paired(simplex, tree, bpy.ops.object.to_triangulation)
     print(f"simplex -> triangulation: Dual Mesh node {node_sm:.3f} s, object.to_triangulation (tangent planes) "
-          f"{ours_sm:.3f} s, ratio {ours_sm / node_sm:.2f}")
+          f"{ours_sm:.3f} s, median paired ratio {ratio_sm:.2f}")
     core_tm, core_sm = core_seconds(sphere, simplex)
     print(f"the core alone (no Blender I/O, no attributes): to_simplex {core_tm:.3f} s = {core_tm / node_tm:.2f} x "
           f"the node, to_triangles {core_sm:.3f} s = {core_sm / node_sm:.2f} x the node")
-    return {"to_simplex_ratio": ours_tm / node_tm, "to_triangulation_ratio": ours_sm / node_sm,
+    return {"to_simplex_ratio": ratio_tm, "to_triangulation_ratio": ratio_sm,
             "node_to_simplex_s": node_tm, "ours_to_simplex_s": ours_tm,
             "node_to_triangulation_s": node_sm, "ours_to_triangulation_s": ours_sm}
 

@@ -113,6 +113,15 @@ def convert_source(source, direction, method, w, refine=0):
                    shapes=None if source.shape_keys is None else source.shape_keys.co, refine=refine)
 
 
+def release_scratch(dual, source):
+    """Drop what :func:`build_result` does not read: the element maps and topology of ``dual``,
+    the source's arrays. Measured on benchmarks/large_file.py (2 million triangles): they are
+    about 400 MiB still held while Blender allocates the result, the process's peak."""
+    dual.elements = None
+    source.polygon_mesh = None
+    source.corner_edge = None
+
+
 def build_result(name, dual, source):
     """The bpy mesh of a DualMesh, with its attributes, vertex groups, shape keys and flags; returns (mesh, warnings)."""
     polygons = dual.mesh
@@ -150,6 +159,7 @@ def simplex_from_mesh(mesh, name, method, w, refine=0):
     with triangulated_mesh(mesh) as (triangles, split):
         source = read_source(mesh, triangles)
     dual = convert_source(source, TO_SIMPLEX, method, w, refine)
+    release_scratch(dual, source)
     result, warnings = build_result(name, dual, source)
     notes = [f"triangulated {split} non-triangle faces first"] if split else []
     return Conversion(result, notes + dual.notes, source.warnings + warnings)
@@ -166,6 +176,7 @@ def triangles_from_mesh(mesh, name, method, w, refine=0):
                             "the mesh is a triangulation, not a simplex mesh (convert it to a simplex mesh instead)") \
                 from None
         raise
+    release_scratch(dual, source)
     result, warnings = build_result(name, dual, source)
     return Conversion(result, dual.notes, source.warnings + warnings)
 

@@ -69,9 +69,9 @@ from .attributes import Attribute, PolygonMesh, checked_attribute, default_value
 from .dual import TANGENT_PLANES, check_points, simplex_points, to_simplex, to_triangles, triangulation_points
 from .dual_topology import DualTopology
 from .errors import MeshError, refuse_if
-from .simplex_geometry import simplex_geometry
+from .simplex_geometry import simplex_attribute_values
 from .tangent_planes import DEFAULT_SHARPEN, DEFAULT_W
-from .topology import corner_cycles, face_offsets_of_triangles, half_edges
+from .topology import corner_cycles, face_offsets_of_triangles, sorted_edges
 
 TO_SIMPLEX = "to_simplex"
 TO_TRIANGLES = "to_triangles"
@@ -89,6 +89,7 @@ RADIUS = "simplex_radius"
 CONVERSION_ATTRIBUTES = (LEAD_FACE, POINT_DUAL, FACE_DUAL, ROLE, ANGLE, METRIC, RADIUS)
 ROLE_TRIANGLE, ROLE_MIDPOINT, ROLE_CORNER, ROLE_LOOSE = 0, 1, 2, 3
 PREVIOUS = np.array([2, 0, 1])  # the corner before corner k of a triangle
+STEP_BACK = PREVIOUS - np.arange(3)  # corner 3t + k to the corner before it: 3t + PREVIOUS[k]
 
 STASH = "simplex:"
 LOOSE = "simplex:loose:"
@@ -196,9 +197,8 @@ def edge_corner_pair(corner_edge, n_edges):
 
 def source_edges_and_corner_edge(corner_verts, face_offsets, n_points, edges, corner_edge):
     """The source's edges (e, 2) and corner edges (k,): given, matched, or the core's own (sorted)."""
-    if edges is None:
-        he = half_edges(corner_verts, face_offsets, n_points, require_manifold=False, with_edges=True)
-        return he.edges, he.edge_of_corner
+    if edges is None:   # the core's own: as half_edges(..., with_edges=True) numbers them, at a third of the memory
+        return sorted_edges(corner_verts, face_offsets, n_points)
     edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
     if corner_edge is None:
         corner_edge = corner_edges_from(corner_verts, face_offsets, edges, n_points)
@@ -238,7 +238,6 @@ def simplex_elements(topology, n_source_points, source_edges=None, source_corner
     loose_points = S + np.arange(L, dtype=np.int64)
 
     # corners: simplex corner (face j, point i) <- source corner of vertex j in triangle i
-    face_of_slot = np.repeat(np.arange(N, dtype=np.int64), np.diff(offsets))
     closed = B == 0
     real = np.ones(K, dtype=bool) if closed else dual_cv < T          # triangle_vertex is arange(T) here
     t = dual_cv if closed else np.where(real, dual_cv, 0)
@@ -246,12 +245,19 @@ def simplex_elements(topology, n_source_points, source_edges=None, source_corner
     if known is not None:
         corner_source = np.zeros(K, dtype=np.int64)
         corner_source[np.asarray(known).ravel()] = np.arange(3 * T, dtype=np.int64)
-        position = corner_source - 3 * t
+        # corner 3t + k (helpers: 0, t = 0) has k = corner % 3 and the corner before it 3t + PREVIOUS[k]
+        previous_source = np.take(STEP_BACK, corner_source % 3)
+        previous_source += corner_source
     else:
-        position = (np.take(tri[:, 1], t) == face_of_slot).astype(np.int64)   # j is corner 0, 1 or 2 of t
-        position += 2 * (np.take(tri[:, 2], t) == face_of_slot)
-        corner_source = 3 * t + position
-    previous_source = 3 * t + np.take(PREVIOUS, position)             # the corner before, in its triangle
+        face_of_slot = np.repeat(np.arange(N, dtype=np.int64), np.diff(offsets))
+        position = (np.take(tri[:, 1], t) == face_of_slot).view(np.int8)   # j is corner 0, 1 or 2 of t
+        position += (np.take(tri[:, 2], t) == face_of_slot).view(np.int8) * np.int8(2)
+        del face_of_slot                                                 # int8 and early frees: the peak
+        corner_source = 3 * t
+        corner_source += position
+        previous_source = np.take(STEP_BACK, position)                   # the corner before, in its triangle
+        previous_source += corner_source
+        del position
     bv = topology.boundary_vertices
     start, end = offsets[bv], offsets[bv + 1]
     if not closed:  # face v = [corner(v), midpoint(e_out), t_1 ... t_k, midpoint(e_in)]
@@ -267,20 +273,32 @@ def simplex_elements(topology, n_source_points, source_edges=None, source_corner
     # edges: the dual of every source edge with faces, in the source's order, then the helper edges
     E_source = len(source_edges)
     first, last = edge_corner_pair(corner_edge, E_source)
-    kept = np.flatnonzero(first >= 0)
+    every_edge = E_source == 0 or first.min() >= 0   # no loose edges: the kept edges are all, in order
+    kept = np.arange(E_source, dtype=np.int64) if every_edge else np.flatnonzero(first >= 0)
     E_kept = kept.size
-    dual_of_edge = np.full(E_source, -1, dtype=np.int64)
-    dual_of_edge[kept] = np.arange(E_kept)
-    a_corner, b_corner = first[kept], last[kept]
+    if every_edge:
+        dual_of_edge = kept
+    else:
+        dual_of_edge = np.full(E_source, -1, dtype=np.int64)
+        dual_of_edge[kept] = np.arange(E_kept)
+    a_corner, b_corner = (first, last) if every_edge else (first[kept], last[kept])
     # the boundary corner of midpoint r is 3 t_r + (position of boundary_edges[r, 0] in t_r)
     mid_triangle = topology.neighbours[topology.midpoint_vertex, 0]
     boundary_corner = 3 * mid_triangle + np.argmax(tri[mid_triangle] == topology.boundary_edges[:, :1], axis=1)
-    rank = np.full(3 * T, -1, dtype=np.int64)
+    rank = np.full(3 * T if B else 0, -1, dtype=np.int64)
     rank[boundary_corner] = np.arange(B)
     # (left, right): the triangle where the edge runs as stored (a -> b), then the other one
-    a_is_left = np.take(cv_caller, a_corner) == np.take(source_edges[:, 0], kept)
-    left = np.where(a_is_left, a_corner, b_corner) // 3
-    right = np.where(a_is_left, b_corner, a_corner) // 3
+    a_is_left = np.take(cv_caller, a_corner) == (source_edges[:, 0] if every_edge else
+                                                 np.take(source_edges[:, 0], kept))
+    edges = np.empty((E_kept + 2 * B, 2), dtype=np.int64)   # the duals of the kept edges, then the helper edges
+    left, right = edges[:E_kept, 0], edges[:E_kept, 1]       # views: filled in place, no (E,) temporaries
+    np.copyto(left, b_corner)
+    np.copyto(left, a_corner, where=a_is_left)
+    left //= 3
+    np.copyto(right, a_corner)
+    np.copyto(right, b_corner, where=a_is_left)
+    right //= 3
+    del cv_caller
     on_boundary = np.flatnonzero(a_corner == b_corner)
     if on_boundary.size:
         c = a_corner[on_boundary]
@@ -290,17 +308,18 @@ def simplex_elements(topology, n_source_points, source_edges=None, source_corner
         right[on_boundary] = np.where(forward, midpoint, c // 3)
     corner_of_vertex = np.full(N, -1, dtype=np.int64)
     corner_of_vertex[bv] = topology.corner_vertex
-    helper_edges = np.empty((2 * B, 2), dtype=np.int64)      # in face a: corner(a) -> m; in face b: m -> corner(b)
+    helper_edges = edges[E_kept:]                            # in face a: corner(a) -> m; in face b: m -> corner(b)
     midpoints = T + np.arange(B, dtype=np.int64)
     helper_edges[0::2, 0] = corner_of_vertex[topology.boundary_edges[:, 0]]
     helper_edges[0::2, 1] = midpoints
     helper_edges[1::2, 0] = midpoints
     helper_edges[1::2, 1] = corner_of_vertex[topology.boundary_edges[:, 1]]
-    edges = np.concatenate([np.stack([left, right], axis=1), helper_edges])
+    del a_is_left, left, right, first, last, a_corner, b_corner
     edge_source = np.concatenate([kept, np.repeat(corner_edge[boundary_corner], 2)])
 
     # the edge of simplex corner (t_s at j): the edge entering j in t_s, shared with t_(s+1)
     entering_edge = np.take(corner_edge, previous_source)
+    del previous_source
     dual_corner_edge = entering_edge if E_kept == E_source else np.take(dual_of_edge, entering_edge)
     if not closed:
         c_first, c_last = corner_source[start + 2], corner_source[end - 2]
@@ -313,7 +332,7 @@ def simplex_elements(topology, n_source_points, source_edges=None, source_corner
         corner_edge=dual_corner_edge, point_source=point_source, face_source=caller,
         edge_source=edge_source, corner_source=corner_source, loose_points=loose_points,
         loose_source=loose_source, real_corners=real, dropped_edges=int(E_source - E_kept),
-        topology=topology, point_gather=np.maximum(point_source, 0))
+        topology=topology, point_gather=np.maximum(point_source, 0) if L else point_source)  # -1 only at loose
 
 
 def simplex_corners_of_triangles(topology, face_of_corner):
@@ -721,17 +740,11 @@ def conversion_attributes(elements, points=None):
     role[elements.loose_points] = ROLE_LOOSE
     lead = np.full(P, -1, dtype=np.int32)
     lead[:T] = topology.lead_face
-    geometry = simplex_geometry(points[:S], topology.neighbours)
-
-    def padded(values):
-        out = np.zeros((P, *values.shape[1:]), dtype=np.float32)
-        out[:S] = np.nan_to_num(values)
-        return out
-
+    angle, metric, radius = simplex_attribute_values(points[:S], topology.neighbours, P)  # float32, 0 where none
     return {LEAD_FACE: Attribute("POINT", "INT", lead), POINT_DUAL: Attribute("POINT", "INT", point_dual),
-            ROLE: Attribute("POINT", "INT", role), ANGLE: Attribute("POINT", "FLOAT", padded(geometry.angle)),
-            METRIC: Attribute("POINT", "FLOAT_VECTOR", padded(geometry.metric)),
-            RADIUS: Attribute("POINT", "FLOAT", padded(geometry.radius)),
+            ROLE: Attribute("POINT", "INT", role), ANGLE: Attribute("POINT", "FLOAT", angle),
+            METRIC: Attribute("POINT", "FLOAT_VECTOR", metric),
+            RADIUS: Attribute("POINT", "FLOAT", radius),
             FACE_DUAL: Attribute("FACE", "INT", topology.source_vertex.astype(np.int32))}
 
 
@@ -774,8 +787,11 @@ def convert(mesh, direction, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT
         triangles = np.asarray(mesh.corner_verts, dtype=np.int64).reshape(-1, 3)
         sm = to_simplex(points, triangles, method, w, corner_edge=corner_edge, refine=refine)
         elements = dual_elements(sm.topology, TO_SIMPLEX, n, mesh.edges, corner_edge)
-        positions = np.concatenate([sm.points, points[elements.loose_source]])
+        positions = (np.concatenate([sm.points, points[elements.loose_source]]) if elements.loose_source.size
+                     else sm.points)   # no loose points: no copy (46 MiB at 2 million triangles)
+        simplex_positions = sm.points   # (S, 3), a transposed (3, S) block: its rows need no copy
     elif direction == TO_TRIANGLES:
+        simplex_positions = None
         lead = attributes.get(LEAD_FACE)
         lead = None if lead is None or lead.domain != "POINT" else np.asarray(lead.values, dtype=np.int64)
         tm = to_triangles(points, mesh.corner_verts, mesh.face_offsets, lead, method, w, sharpen, corner_edge,
@@ -809,7 +825,7 @@ def convert(mesh, direction, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT
             dual_shapes[name] = dual if slot is None else np.take(dual, np.argsort(slot), axis=0)
 
     carried = carry_attributes(attributes, elements, vertex_groups, stashed_groups)
-    own = conversion_attributes(elements, positions)
+    own = conversion_attributes(elements, positions if simplex_positions is None else simplex_positions)
     dual_attributes = dict(own)
     dual_attributes.update((k, v) for k, v in carried.attributes.items() if k not in own)
     notes = list(carried.notes)

@@ -48,6 +48,11 @@ class DualTopology:
     n_simplex_vertices: S. lead_face: (T,) the face each triangle starts with.
     source_vertex: (N,) index of each triangulation vertex in the caller's input.
     dropped_vertices: loose input vertices (in no face) left out.
+    triangle_corners: (T, 3) int64 or None, the simplex corner (in face triangles[i, k], at
+        point triangle_vertex[i]) of triangle corner (i, k). :meth:`from_simplex` finds it on
+        the way and keeps it (the maps of :mod:`.dual_attributes` then skip 26 ms of 327,680
+        triangles); :meth:`from_triangles` does not: there it would save 4 ms for 30 MiB more
+        at the peak of ``to_simplex`` on 1.3 million triangles (measured), and None derives it.
     """
 
     triangles: np.ndarray
@@ -62,6 +67,7 @@ class DualTopology:
     n_simplex_vertices: int
     source_vertex: np.ndarray
     dropped_vertices: int
+    triangle_corners: np.ndarray = None
 
     @property
     def n_triangles(self):
@@ -197,9 +203,10 @@ class DualTopology:
         alternate = is_corner[u] != is_corner[v]
         refuse_if(np.unique(np.concatenate([u[~alternate], v[~alternate]])), "bad_boundary",
                   "boundary vertices that do not alternate corner and midpoint", "VERT")
-        corners_per_face = np.bincount(he.face_of_corner[is_corner[cv]], minlength=N)
-        refuse_if(corners_per_face > 1, "bad_boundary",
-                  "faces with more than one boundary corner", "FACE")
+        if bc.size:  # a closed mesh has no boundary corners
+            corners_per_face = np.bincount(he.face_of_corner[is_corner[cv]], minlength=N)
+            refuse_if(corners_per_face > 1, "bad_boundary",
+                      "faces with more than one boundary corner", "FACE")
 
         def ring_of(vertices, size):
             start = rings.offsets[vertices]
@@ -211,18 +218,25 @@ class DualTopology:
             raise MeshError("empty", "the simplex mesh has no vertex with 3 faces", (), "VERT")
         closed = T == S  # every vertex a triangle's: rings are 3 corners each, in vertex order
         tri_corners = rings.ring.reshape(S, 3) if closed else ring_of(triangle_vertex, 3)  # (T, 3) ccw
-        tri_faces = he.face_of_corner[tri_corners]
-        lead = tri_faces.argmin(axis=1)
+        # Column by column (elementwise on (T,) rows: 2-3x faster than argmin / 2-D fancy indexing).
+        corner_columns = [tri_corners[:, k] for k in range(3)]
+        face_columns = [np.take(he.face_of_corner, c) for c in corner_columns]
+        f0, f1, f2 = face_columns
+        lead = np.where(f2 < np.minimum(f0, f1), 2, (f1 < f0).astype(np.int64))  # the smallest face (all distinct)
         if lead_face is not None:
             wanted = np.asarray(lead_face, dtype=np.int64).ravel()
             if wanted.size == S:
-                hit = tri_faces == wanted[triangle_vertex][:, None]
-                lead = np.where(hit.any(axis=1), hit.argmax(axis=1), lead)
-        rotated = (3 * np.arange(T))[:, None] + np.take(ROTATIONS, lead, axis=0)   # each row from its lead
-        tri_corners = tri_corners.ravel()[rotated]
-        triangles = tri_faces.ravel()[rotated]
+                wanted = wanted[triangle_vertex]
+                lead = np.where(f0 == wanted, 0, np.where(f1 == wanted, 1, np.where(f2 == wanted, 2, lead)))
+        starts = [lead == k for k in range(3)]
+        tri_corners = np.empty((T, 3), dtype=np.int64)
+        triangles = np.empty((T, 3), dtype=np.int64)
+        for j in range(3):  # column j of a row starting at corner k is old column (k + j) % 3
+            for out, columns in ((tri_corners, corner_columns), (triangles, face_columns)):
+                out[:, j] = np.where(starts[0], columns[j], np.where(starts[1], columns[(j + 1) % 3],
+                                                                     columns[(j + 2) % 3]))
 
-        across = cv[he.prev_corner[tri_corners]]
+        across = np.take(cv, np.take(he.prev_corner, tri_corners))
         if closed:
             neighbours = across
         else:
@@ -257,5 +271,6 @@ class DualTopology:
             n_simplex_vertices=S,
             source_vertex=np.arange(N, dtype=np.int64),
             dropped_vertices=int(np.count_nonzero(valence == 0)),
+            triangle_corners=tri_corners,
         )
 

@@ -69,6 +69,12 @@ def vertex_normals(Vt, F, n_vertices):
         for k, (leaving, entering) in enumerate(((e0, e2), (e1, e0), (e2, e1))):
             np.multiply(face_normal, np.arctan2(area, -dot(leaving, entering)), out=weighted[:, k, block])
     flat = corners.ravel()                                 # one bincount per component over all corners
-    normals = np.stack([np.bincount(flat, weights=weighted[c].ravel(), minlength=n_vertices) for c in range(3)])
-    incident_area = np.bincount(flat, weights=np.tile(double_area, 3), minlength=n_vertices)
+    normals = np.empty((3, n_vertices))
+    for c in range(3):
+        normals[c] = np.bincount(flat, weights=weighted[c].ravel(), minlength=n_vertices)
+    # The area of each triangle at its 3 corners, in the buffer of weighted (done with): the same
+    # weights as np.tile(double_area, 3) without another (3m,) array at the conversion's peak.
+    areas = weighted[0].reshape(3, m)
+    areas[:] = double_area
+    incident_area = np.bincount(flat, weights=areas.ravel(), minlength=n_vertices)
     return normalize(normals), 0.5 * incident_area

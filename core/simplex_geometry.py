@@ -69,6 +69,68 @@ def simplex_geometry(points, neighbours):
                            **scalars)
 
 
+def simplex_attribute_values(points, neighbours, n_rows=None):
+    """The written subset of :func:`simplex_geometry`: angle (P,), metric (P, 3), radius (P,), float32.
+
+    points (S, 3), neighbours (S, 3) as there; P = ``n_rows`` (default S) rows, rows past S
+    and rows without 3 neighbours are 0 (as ``np.nan_to_num`` of the NaN rows would give).
+    Values are those of :func:`simplex_geometry` to float64 rounding (see
+    :func:`vertex_simplex_attributes`), rounded once to float32 (Blender stores these
+    attributes as float32). Written straight from each block into the three outputs instead
+    of seven NaN-filled float64 arrays padded and cast afterwards.
+    """
+    S = points.shape[0]
+    P = S if n_rows is None else int(n_rows)
+    Pt = np.ascontiguousarray(points.T)
+    angle = np.zeros(P, dtype=np.float32)
+    metric = np.zeros((P, 3), dtype=np.float32)
+    radius = np.zeros(P, dtype=np.float32)
+    rows = np.flatnonzero(neighbours[:, 0] >= 0)
+    every = rows.size == S
+    # every row: a view, no (3, S) copy (2 x 46 MiB at 2 million points, the conversion's peak)
+    ring = neighbours.T if every else np.ascontiguousarray(neighbours[rows].T)   # (3, s)
+    for block in chunks(rows.size):
+        target = block if every else rows[block]
+        angle[target], radius[target], metric[target] = vertex_simplex_attributes(
+            Pt[:, target], np.take(Pt, ring[:, block], axis=1))
+    # np.nan_to_num in float64 then float32 is NaN -> 0 (an infinity stays one, the largest
+    # float64 overflowing float32): one pass over the outputs instead of three per block.
+    for values in (angle, metric, radius):
+        np.copyto(values, 0.0, where=np.isnan(values))
+    return angle, metric, radius
+
+
+def vertex_simplex_attributes(p, neighbours):
+    """(angle (s,), radius (s,), metric (s, 3)) of s vertices, as :func:`vertex_simplex_geometry`, in fewer passes.
+
+    Everything in the neighbours' plane is written in the basis (ab, ac) with a the first
+    neighbour: the projection h - a = e2 ab + e3 ac (eq. 3, Cramer on the dot products),
+    the circumcenter C - a = c2 ab + c3 ac with (C - a) . ab = |ab|^2 / 2 and
+    (C - a) . ac = |ac|^2 / 2, so r^2 and d^2 = |C - h|^2 are quadratic forms in the
+    Gram matrix (d00, d01, d11), and H = (ap . n) / |n|: no normal, center or foot built.
+    Degenerate neighbour triangles (n = 0) give NaN or inf, as there.
+    """
+    a, b, c = neighbours[:, 0], neighbours[:, 1], neighbours[:, 2]
+    ab, ac, ap = b - a, c - a, p - a
+    n = cross(ab, ac)
+    n2 = dot(n, n)
+    d00, d01, d11, d20, d21 = dot(ab, ab), dot(ab, ac), dot(ac, ac), dot(ap, ab), dot(ap, ac)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inverse = 1.0 / n2                                              # n2 = d00 d11 - d01^2 (Lagrange)
+        e2 = (d11 * d20 - d01 * d21) * inverse
+        e3 = (d00 * d21 - d01 * d20) * inverse
+        half_inverse = 0.5 * inverse
+        c2 = d11 * (d00 - d01) * half_inverse
+        c3 = d00 * (d11 - d01) * half_inverse
+        r2 = 0.5 * (c2 * d00 + c3 * d11)
+        H = dot(ap, n) * np.sqrt(inverse)
+        u, v = c2 - e2, c3 - e3
+        d2 = u * u * d00 + 2.0 * u * v * d01 + v * v * d11
+        r = np.sqrt(r2)
+        angle = np.arctan2(2.0 * r * H, r2 - d2 - H * H)
+    return angle, r, np.stack([1.0 - e2 - e3, e2, e3], axis=1)
+
+
 def vertex_simplex_geometry(p, neighbours):
     """Eqs. (2)-(3) for s vertices: p (3, s), neighbours (3, 3 neighbours, s) -> dict of rows."""
     a, b, c = neighbours[:, 0], neighbours[:, 1], neighbours[:, 2]

@@ -61,12 +61,15 @@ def check_polygons(corner_verts, face_offsets, n_vertices):
     repeated = []
     for L in np.unique(sizes):  # compare every pair of corners, one face size at a time
         faces = np.flatnonzero(sizes == L)
-        corners = (corner_verts.reshape(-1, L) if faces.size == sizes.size
-                   else corner_verts[face_offsets[faces][:, None] + np.arange(L)])
+        if faces.size == sizes.size:  # one face size: columns of a view, nothing gathered
+            columns = [corner_verts.reshape(-1, L)[:, i] for i in range(L)]
+        else:  # gathered one column at a time: contiguous rows, ~1.5x faster to compare than 2-D fancy indexing
+            starts = face_offsets[faces]
+            columns = [np.take(corner_verts, starts + i) for i in range(L)]
         bad = np.zeros(faces.size, dtype=bool)
         for i in range(L):
             for j in range(i + 1, L):
-                bad |= corners[:, i] == corners[:, j]
+                bad |= columns[i] == columns[j]
         repeated.append(faces[bad])
     refuse_if(np.sort(np.concatenate(repeated)), "degenerate_faces", "faces that use the same vertex twice", "FACE")
     return corner_verts, face_offsets
@@ -171,6 +174,53 @@ def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True,
                      edge_of_corner, edges, np.diff(np.append(run_starts, k)))
 
 
+def sorted_edges(corner_verts, face_offsets, n_vertices):
+    """(edges (e, 2) int64, edge_of_corner (k,) int64): the edges of any polygon mesh, sorted.
+
+    The same as ``half_edges(..., require_manifold=False, with_edges=True)`` gives (edges
+    ``(lo, hi)`` ascending, each corner's edge the one to its next corner), without the
+    twins, cycles and orientation checks: a packed sort of the k corner keys, built in
+    place, so the peak stays near 4 (k,) int64 arrays (about 190 MiB at 6 million corners,
+    against 620 MiB for :func:`half_edges`).
+    """
+    corner_verts = np.asarray(corner_verts, dtype=np.int64)
+    k = corner_verts.size
+    n = int(n_vertices)
+    next_corner = np.arange(1, k + 1, dtype=np.int64)
+    next_corner[face_offsets[1:] - 1] = face_offsets[:-1]   # the last corner wraps to the first
+    dst = np.take(corner_verts, next_corner)
+    del next_corner
+    key = np.minimum(corner_verts, dst)
+    np.maximum(corner_verts, dst, out=dst)
+    key *= n
+    key += dst                                               # lo * n + hi
+    del dst
+    corner_bits = max(int(k - 1).bit_length(), 1)
+    if (int(n) ** 2).bit_length() + corner_bits <= 63:
+        key <<= corner_bits
+        key |= np.arange(k, dtype=np.int64)
+        key.sort()
+        order = key & ((1 << corner_bits) - 1)
+        key >>= corner_bits
+    else:
+        order = np.argsort(key)
+        key = key[order]
+    starts_run = np.empty(k, dtype=bool)
+    starts_run[:1] = True
+    np.not_equal(key[1:], key[:-1], out=starts_run[1:])
+    run_index = np.cumsum(starts_run, dtype=np.int64)
+    run_index -= 1
+    edge_of_corner = np.empty(k, dtype=np.int64)
+    edge_of_corner[order] = run_index
+    del order, run_index
+    first_key = key[starts_run]
+    del key, starts_run
+    edges = np.empty((first_key.size, 2), dtype=np.int64)
+    np.floor_divide(first_key, n, out=edges[:, 0])
+    np.remainder(first_key, n, out=edges[:, 1])
+    return edges, edge_of_corner
+
+
 def twins_from_corner_edges(src, dst, corner_edge, require_manifold=True):
     """(k,) twin of every half-edge src -> dst (k,) given each corner's edge id (k,); -1 if none.
 
@@ -183,6 +233,21 @@ def twins_from_corner_edges(src, dst, corner_edge, require_manifold=True):
     n_edges = int(corner_edge.max()) + 1 if k else 0
     corners_per_edge = np.bincount(corner_edge, minlength=n_edges)
     corner = np.arange(k, dtype=np.int64)
+    if k and corners_per_edge.max() <= 2:
+        # Every edge has one or two corners (the usual case): the other corner of an edge is the
+        # sum of its first and last corner less this one, by two scatters and two gathers
+        # (at 983,040 corners 2x faster than the general pass below, which pairs by masks).
+        first = np.empty(n_edges, dtype=np.int64)
+        first[corner_edge[::-1]] = corner[::-1]
+        last = np.empty(n_edges, dtype=np.int64)
+        last[corner_edge] = corner
+        twin = np.take(first, corner_edge)
+        twin += np.take(last, corner_edge)
+        twin -= corner
+        paired = twin != corner
+        if (np.take(src, twin) == dst)[paired].all():   # all opposite: a consistent manifold
+            twin[~paired] = -1
+            return twin
     kept = np.empty(n_edges, dtype=np.int64)
     kept[corner_edge] = corner
     partner = kept[corner_edge]
@@ -235,7 +300,7 @@ def vertex_rings(corner_verts, he, n_vertices):
     valence = np.bincount(corner_verts, minlength=n_vertices)
     offsets = np.zeros(n_vertices + 1, dtype=np.int64)
     np.cumsum(valence, out=offsets[1:])
-    successor = he.twin[he.prev_corner]
+    successor = np.take(he.twin, he.prev_corner)           # np.take: ~1.5x faster than indexing
 
     chain_starts = np.flatnonzero(he.twin < 0)
     starts_per_vertex = np.bincount(corner_verts[chain_starts], minlength=n_vertices)
@@ -250,12 +315,12 @@ def vertex_rings(corner_verts, he, n_vertices):
     ring = np.empty(k, dtype=np.int64)
     visited = np.zeros(n_vertices, dtype=np.int64)
     active = np.flatnonzero(valence > 0)
-    first = current = start[active]
+    first = current = np.take(start, active)
     position = offsets[active]
     ring[position] = current
     step = 1
     while active.size:
-        following = successor[current]
+        following = np.take(successor, current)
         going = (following >= 0) & (following != first)
         if going.all():  # nobody finished: skip the compaction
             current, position = following, position + 1

@@ -400,7 +400,8 @@ def test_topology_corner_table_gives_the_same_maps(name):
         triangle_corners: np.ndarray = None
 
     def with_corners(topology, table):
-        fields = {f.name: getattr(topology, f.name) for f in dataclasses.fields(DualTopology)}
+        fields = {f.name: getattr(topology, f.name) for f in dataclasses.fields(DualTopology)
+                  if f.name != "triangle_corners"}
         return WithCorners(**fields, triangle_corners=table.reshape(-1, 3))
 
     mesh, corner_edge = rich_mesh(name)
