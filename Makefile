@@ -79,7 +79,7 @@ test-min: $(VENV_MIN)/.installed
 
 # Mutation testing (not in CI; docs/mutation.md keeps the score): mutmut over core/ with the
 # core tests and over the command line's error paths with the in-process batch tests, one
-# worker, in a staging copy under build/mutation (tools/mutate.py says why). About 30 min.
+# worker, in a staging copy under build/mutation (tools/mutate.py says why). About 40 min.
 .PHONY: mutate
 $(VENV)/.mutation-tools: $(VENV)/.installed requirements-dev.txt
 	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements-dev.txt

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Simplex Dual: triangle meshes to simplex meshes and back, keeping the shape.
 
 Registration only. Submodules are imported in ``register`` so that ``core`` stays

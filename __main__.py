@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """``python -m simplex_dual …``: the batch command on the bpy module (same code as Blender's --command)."""
 
 import sys

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The batch command, one code path for both launchers:
 
     blender --background --command simplex_dual <command> …   (extension installed)

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Batches on a Dask cluster: ``--scheduler tcp://HOST:PORT`` (an existing cluster) or ``--workers N``.
 
 Each input is one Dask task, and the task is the one-process command itself on that one

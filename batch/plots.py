@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """A dependency-free SVG line plot (Blender ships no matplotlib), for error-versus-cycle curves."""
 
 import html

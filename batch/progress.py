@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Progress lines on stderr, and the command line's spelling of the core's names."""
 
 import time

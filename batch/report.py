@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The headless report: Table 1 row, Figure 8 heat maps, Figure 6 curves, index.html + report.json.
 
 For every input: one cycle per method (the round-trip meshes are written beside the

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """What carrying attributes costs the operators: ten attributes on the 327,680-triangle icosphere.
 
 One process, the extension built from this tree and installed (like the tests), Blender's

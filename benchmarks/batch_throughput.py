@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Batch throughput: a folder of 20 meshes converted by one `to-simplex` run (one Blender load).
 
 Uses the meshes in ../shared/data/meshes (the first 20 triangle meshes; suzanne's

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The operators end to end against Blender's Geometry Nodes Dual Mesh node (C++, center of mass).
 
 One process, the installed extension zip (dist/), a 327,680-triangle icosphere

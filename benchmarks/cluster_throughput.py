@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Cluster throughput: the 20-mesh folder of batch_throughput.py on Dask with 1 and 2 workers.
 
 * one process: ``to-simplex`` on the folder in this process (the baseline: one core);

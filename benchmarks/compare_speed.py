@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """`compare` of a mesh against its round trip: the local search against the BVH, and its cost at scale.
 
 1. Agreement: on the real meshes of ../shared (generated ones where absent) the local

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Core speed and memory: the dual of icospheres of 20k, 80k, 327k and 1.3M triangles.
 
 Pure numpy, no Blender. Times are medians over repeats in this one process; the first

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The Geometry Nodes groups against Blender's bare Dual Mesh node, at 1 and 2 threads.
 
 One process, the extension zip built from this source tree (Blender's own extension tool,

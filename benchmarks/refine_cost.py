@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Cost of one refinement iteration at 327,680 triangles (icosphere level 7), in one process.
 
 Prints medians of: one plain conversion (to_triangles / to_simplex, topology included, and

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Everything a Blender mesh carries <-> arrays: attributes, vertex groups, shape keys, flags.
 
 Attributes are read with one ``foreach_get`` per attribute into ``{name: Attribute}``

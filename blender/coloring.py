@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Per-vertex quantities of Blender meshes as color attributes (the paper's Figures 8-9)."""
 
 import numpy as np

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The one conversion path, bpy mesh in -> bpy mesh out, shared by operators and CLI.
 
 Everything the source carries crosses the dual and comes back: every attribute by the pairing

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The one place mesh files are read and written.
 
 .ply, .obj and .stl go through :mod:`..core.mesh_files`: read exactly or refused (what

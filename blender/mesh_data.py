@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Blender meshes <-> numpy arrays, with foreach_get / foreach_set only."""
 
 import contextlib

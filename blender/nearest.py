@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Nearest-point queries on a polygon surface, from ``mathutils.bvhtree`` (C++)."""
 
 import numpy as np

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The conversions as Geometry Nodes groups, built from code: live, non-destructive duals.
 
 Two node groups, each a field tree around Blender's own Dual Mesh node:

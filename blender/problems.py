@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The elements a refused conversion named, remembered per object, and their selection in Edit Mode.
 
 Keyed by ``Object.session_uid`` (a rename keeps them, another object of the same

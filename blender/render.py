@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Renders of meshes colored per vertex (Workbench): a view chosen from the model, soft light,
 and the color bar with its scale drawn into the image itself.
 

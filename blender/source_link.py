@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """A conversion result's link to its source object: a real ID pointer, not a name.
 
 The pointer lives in ``Object.simplex_dual`` (the :class:`..ui.properties.SimplexDualObject`

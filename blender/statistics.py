@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Mesh statistics of Blender objects, computed once per change of their mesh.
 
 The caches are keyed by ``ID.session_uid`` (stable across renames, unique within a

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Simplex Dual core: pure numpy, arrays in and arrays out. Never imports Blender.
 
 Public API:

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Mesh attributes as plain arrays: what crosses the dual, what files hold.
 
 An attribute is named, lives on one *domain* and has one *data type*, with Blender's

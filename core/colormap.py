@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Perceptual color maps for per-vertex values, as linear-light RGBA for Blender attributes.
 
 Anchors are given in sRGB (as color maps are designed) and interpolated there, then

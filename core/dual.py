@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Triangulation <-> simplex mesh, with dual vertices by tangent planes or center of mass.
 
     sm = to_simplex(V, F)                         # V (n, 3) float, F (m, 3) int

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Attributes across the dual, exactly: the index maps of one conversion, one gather per attribute.
 
 The dual pairs elements one to one (T triangles, N triangulation vertices):

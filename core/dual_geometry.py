@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Geometry on a fixed topology: where the vertices of either mesh of a dual pair go.
 
 :func:`simplex_points` (paper section 3, eqs. 6-22) and :func:`triangulation_points`

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The connectivity shared by a triangulation and its dual simplex mesh.
 
 Index correspondence (always):

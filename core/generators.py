@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Meshes generated in numpy: the shared test, demo and benchmark meshes (no files, no Blender).
 
 Each returns (V (n, 3) float64, F (m, 3) int64 counter-clockwise triangles); the writers

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Small vectorised geometry helpers.
 
 Hot paths store vectors *components first*: (3, ...) arrays, so that every operation

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The measurement protocol: round trips, the paper's cycles, and Metro's surface distance.
 
 Everything the paper's Table 1 and Figure 6 measure reads here, in one file:

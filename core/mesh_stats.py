@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """What a polygon mesh is: counts, components, boundary loops, genus, manifoldness.
 
 Never raises for a mesh that is merely bad (non-manifold, mixed faces): the sidebar

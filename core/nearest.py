@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Distances from points to a triangle surface, searched locally where the correspondence is known.
 
 A round trip keeps the connectivity: triangle t of the result is triangle t of the original,

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The published numbers of Galdames & Jaillet (2010) that our results are held against.
 
 TABLE_1: {mesh file: (label, {"max" | "mean" | "rms": (center of mass, distance to planes, gain %)})},

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The refined inverse (beyond the paper): invert one conversion exactly instead of approximately.
 
 On a fixed :class:`.DualTopology` the forward map is known exactly: triangulation

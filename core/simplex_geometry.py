@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Simplex angle, metric parameters and circle radius (paper eqs. 2-5, Delingette 1999).
 
 For simplex vertex p with neighbours N1, N2, N3 (counter-clockwise): C, r the circle

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The point nearest to a set of tangent planes and points (paper eqs. 6-20), batched.
 
 For each face with corner points p_i (L of them), unit normals n_i and plane weights

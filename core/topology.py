@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Half-edge connectivity of polygon meshes, vectorised.
 
 A polygon mesh is given as Blender stores it: ``corner_verts`` (k,) int, the vertex

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Blender operators, classes only: thin wrappers from context to the Blender adapters and back."""
 
 import bpy

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Color a mesh by a per-vertex quantity, show it, and overlay original and result (paper Figs. 8-9)."""
 
 import bpy

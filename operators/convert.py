@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The conversions, triangulation <-> simplex mesh, of every selected mesh object.
 
 From Edit Mode they convert every mesh being edited, as it is now (the edit mesh is flushed

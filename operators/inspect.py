@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Inspection operators: select non-manifold elements, the round-trip check.
 
 Both work from Object Mode and from mesh Edit Mode, as Blender's own inspection does; in Edit

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Non-destructive conversions: add a Simplex Dual node group as a Geometry Nodes modifier, or
 as a node in the open node tree (the Add menu's entries)."""
 

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """What the operators share: the options every conversion takes, defined once (the
 operators' redo panel and the sidebar's settings, :mod:`..ui.properties`, use these
 definitions and names), the poll of the operators that work on the active mesh, and

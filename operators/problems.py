@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Select, in Edit Mode, the elements that stopped the last conversion, or repair the mesh so that it converts."""
 
 import bpy

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The live link: recompute a conversion result from its source's current mesh.
 
 A result remembers its source by pointer (:mod:`..blender.source_link`) and the settings it

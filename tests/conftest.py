@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Test set-up shared by every test module.
 
 Layers, one folder and one marker each: ``core`` (pure numpy, runs where ``bpy``

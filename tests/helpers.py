@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Helpers for tests, free of side effects (conftest.py does the one-time set-up)."""
 
 import contextlib

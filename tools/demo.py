@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """`make demo`: the main job on built-in meshes (Blender's Suzanne and an icosphere).
 
 Writes the inputs, converts them with the batch command (the same code path as

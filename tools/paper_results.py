@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Regenerate docs/results.md: the paper's Table 1 and Figure 6, our numbers beside theirs, timings.
 
 Everything goes through the batch command (the same calls a user types), on the meshes

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Give every Python file of the project its SPDX license header (idempotent).
 
     python tools/spdx_headers.py          add the header where it is missing

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The interface: the sidebar panel, menu entries and the scene settings they share with the operators."""
 
 from . import live, menus, node_menu, panel, properties

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Auto Update: results whose Auto Update is on follow their source's geometry.
 
 A persistent ``depsgraph_update_post`` handler (:func:`note_source_changes`) notices sources

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Geometry Nodes ▸ Add ▸ Simplex Dual: the two node groups, and when they are made.
 
 When the groups are made (the choice, and why):

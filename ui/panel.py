@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """View3D ▸ Sidebar ▸ Simplex: what the active mesh is, and three sub-panels: Conversion,
 Inspection (statistics, round-trip check) and Colors.
 

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The extension's properties: the scene's settings (the conversion options, shared with the
 operators and defined once in :mod:`..operators.options`, and what the sidebar shows
 between redraws), and each object's link to the object it was converted from

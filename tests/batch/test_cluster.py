@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Batches on a Dask cluster (batch/cluster.py): a real `dask scheduler` and `dask worker`s on 127.0.0.1.
 
 Every process listens on the loopback address only, on ports the OS picks (port 0, found

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Commands the demo prints can be pasted anywhere; the launcher never shows a traceback."""
 
 import importlib.util

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Every option of every command says what it does and what it defaults to; numbers are range-checked."""
 
 import argparse

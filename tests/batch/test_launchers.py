@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The launchers as a user runs them: ``python -m simplex_dual`` in a fresh process.
 
 Everything else about the batch command runs in-process through ``main(argv)``

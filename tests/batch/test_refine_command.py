@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """--refine on the command line: refined round trips come back closer, and the triangles unchanged."""
 
 import json

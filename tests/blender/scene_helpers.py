@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Scene helpers shared by the Blender tests: make a mesh object, select it, read its positions."""
 
 import bpy

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Nothing lost: every attribute, vertex group, material, shading flag and shape key crosses the
 dual and comes back exact, through the two operators of the installed extension."""
 

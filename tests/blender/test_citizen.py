@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The extension as a good Blender citizen: caches that follow objects (not names) and
 survive nothing they should not, a sidebar whose redraws only look up, poll messages,
 progress and cancellation of the long operators, and an Overlay that survives renames,

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Conversions and inspection from Edit Mode, as Blender's own tools work: the mesh as it is
 being edited (not the stale mesh data), the user left editing the source (as Mesh ▸ Separate
 does), and Select Non-Manifold through Blender's own operator where it selects the same."""

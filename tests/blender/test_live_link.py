@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The live link: a result converted again from its edited source equals a fresh conversion of
 that source (Update from Source, and Auto Update through its handler and timer), after renames
 too, and changing a result never triggers an update (no feedback loop)."""

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Make Convertible: an explicit, undoable repair of a mesh the conversion refuses."""
 
 import numpy as np

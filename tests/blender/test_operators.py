@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The installed extension, driven through bpy.ops with a clean scene per test."""
 
 import numpy as np

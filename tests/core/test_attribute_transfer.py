@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Attributes across the dual (core/dual_attributes.py): index maps, exact round trips of every
 domain and data type, the naming rules, loose vertices. Pure numpy."""
 

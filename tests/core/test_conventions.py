@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Conventions a user or a platform reviewer checks, read from the source files as text (no bpy).
 
 * Interface strings are US English, like Blender's: labels (``bl_label``, property

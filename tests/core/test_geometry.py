@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Simplex geometry (eqs. 2-5), mesh statistics and the distance helpers, without Blender."""
 
 import numpy as np

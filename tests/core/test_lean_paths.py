@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The lean paths of the conversion against the general ones they replace (issue 13): same results."""
 
 import numpy as np

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Property-based tests (hypothesis) on generated surfaces: closed and open, several genera,
 several components, noisy and near-degenerate triangles."""
 

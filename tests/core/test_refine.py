@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The refined inverse (core/refine.py): exact Jacobian, monotone residual, exact recovery."""
 
 import numpy as np

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """Half-edges from known corner edges (Blender's path) agree with the sorted path."""
 
 import numpy as np

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The paper's claims on the real meshes of ../shared/data/meshes (skipped where absent).
 
 Known shortfalls are strict xfails with the measured numbers: they fail loudly the day

@@ -1,3 +1,7 @@
+# SPDX-FileCopyrightText: 2026 Simplex Dual developers
+#
+# SPDX-License-Identifier: GPL-3.0-or-later
+
 """The refined inverse on the real meshes of ../shared/data/meshes (skipped where absent).
 
 Metro's samples, error sampled on the original, as in Table 1. Each gain is pinned to the
