@@ -50,9 +50,12 @@ def mesh_statistics(n_vertices, corner_verts, face_offsets):
     stats = {"vertices": int(n_vertices), "faces": int(len(face_offsets) - 1)}
     try:
         cv, offsets = check_polygons(corner_verts, face_offsets, n_vertices)
+        if len(offsets) == 1:
+            raise MeshError("empty", "the mesh has no faces", (), "FACE")
     except MeshError as error:
         stats.update(kind="other", why=str(error), edges=0, components=0, boundary_loops=0, genus=None,
-                     euler=None, non_manifold_edges=0, non_manifold_vertices=0, loose_vertices=0,
+                     euler=None, non_manifold_edges=0, non_manifold_vertices=0,
+                     loose_vertices=int(n_vertices) if error.kind == "empty" else 0,
                      problem_edges=np.zeros((0, 2), np.int64), problem_vertices=error.indices, dual=None)
         return stats
     he = half_edges(cv, offsets, n_vertices, require_manifold=False, with_edges=True)

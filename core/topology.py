@@ -75,7 +75,8 @@ def check_polygons(corner_verts, face_offsets, n_vertices):
             for j in range(i + 1, L):
                 bad |= columns[i] == columns[j]
         repeated.append(faces[bad])
-    refuse_if(np.sort(np.concatenate(repeated)), "degenerate_faces", "faces that use the same vertex twice", "FACE")
+    refuse_if(np.sort(np.concatenate([np.zeros(0, np.int64), *repeated])), "degenerate_faces",
+              "faces that use the same vertex twice", "FACE")  # no faces: nothing repeated, no error
     return corner_verts, face_offsets
 
 
