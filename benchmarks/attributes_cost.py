@@ -18,10 +18,8 @@ Measured twice, by wall time and by process time (CPU of all threads: steadier o
     .venv/bin/python benchmarks/attributes_cost.py
 """
 
-import importlib
 import os
 import pathlib
-import subprocess
 import sys
 import tempfile
 import time
@@ -30,6 +28,7 @@ os.environ.setdefault("BLENDER_USER_RESOURCES", tempfile.mkdtemp(prefix="simplex
 
 import bpy  # noqa: E402
 import numpy as np  # noqa: E402
+from extension import install_extension  # noqa: E402  (benchmarks/extension.py)
 
 REPEATS = 9
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -42,14 +41,8 @@ TEN = {  # name: (domain, data type)
 
 
 def install():
-    """Build the extension from this tree with Blender's tool, install and enable it."""
-    tool = pathlib.Path(bpy.utils.system_resource("SCRIPTS")) / "addons_core/bl_pkg/cli/blender_ext.py"
-    out = pathlib.Path(tempfile.mkdtemp(prefix="simplex_dual_bench_dist_"))
-    subprocess.run([sys.executable, str(tool), "build", "--source-dir", str(ROOT), "--output-dir", str(out)],
-                   check=True, capture_output=True)
-    (zip_path,) = out.glob("simplex_dual-*.zip")
-    bpy.ops.extensions.package_install_files(filepath=str(zip_path), repo="user_default", enable_on_install=True)
-    return importlib.import_module("bl_ext.user_default.simplex_dual")
+    """The extension built from this tree, installed and enabled (benchmarks/extension.py)."""
+    return install_extension()
 
 
 def sphere(name):

@@ -20,7 +20,6 @@ import importlib
 import json
 import os
 import pathlib
-import subprocess
 import sys
 import tempfile
 import time
@@ -29,20 +28,15 @@ os.environ.setdefault("BLENDER_USER_RESOURCES", tempfile.mkdtemp(prefix="simplex
 
 import bpy  # noqa: E402
 import numpy as np  # noqa: E402
+from extension import install_extension  # noqa: E402  (benchmarks/extension.py)
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 EXTENSION = "bl_ext.user_default.simplex_dual"
 
 
-def install_extension():
-    """Build the zip from this tree with Blender's tool and install it; returns the module."""
-    tool = pathlib.Path(bpy.utils.system_resource("SCRIPTS")) / "addons_core/bl_pkg/cli/blender_ext.py"
-    out = pathlib.Path(tempfile.mkdtemp(prefix="simplex_dual_zip_"))
-    subprocess.run([sys.executable, str(tool), "build", "--source-dir", str(ROOT), "--output-dir", str(out)],
-                   check=True, capture_output=True)
-    (zip_path,) = out.glob("simplex_dual-*.zip")
-    bpy.ops.extensions.package_install_files(filepath=str(zip_path), repo="user_default", enable_on_install=True)
-    return importlib.import_module(EXTENSION + ".blender.node_groups")
+def install_node_groups():
+    """The installed extension's node-group module (the extension built from this tree)."""
+    return install_extension().blender.node_groups
 
 
 def bare_dual_mesh(keep_boundaries):
@@ -114,7 +108,7 @@ def main(argv=None):
     parser.add_argument("--json", type=pathlib.Path)
     args = parser.parse_args(argv)
 
-    node_groups = install_extension()
+    node_groups = install_node_groups()
     bpy.ops.wm.read_homefile(use_empty=True)
     simplex_group, triangles_group = node_groups.ensure_node_groups()
     bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=args.subdivisions)
