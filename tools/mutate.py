@@ -46,6 +46,8 @@ CONFIGS = ROOT / "tools" / "mutation"
 CLI_ERROR_PATHS = ("main", "about", "check_method", "check_inputs", "refuse_input_targets", "check_folder_target",
                    "plan_conversions", "read_arrays", "write_json", "check_json_target")
 SUITES = {"core": {"env": {"SIMPLEX_DUAL_NO_BPY": "1"}, "mutants": ()},
+          # The local nearest-point search against its own tests (left out of core: they take 3 s).
+          "nearest": {"env": {"SIMPLEX_DUAL_NO_BPY": "1"}, "mutants": ()},
           "cli": {"env": {}, "mutants": tuple(f"simplex_dual.batch.cli.x_{name}__mutmut_*" for name in CLI_ERROR_PATHS)
                   + ("simplex_dual.batch.cli.xǁParserǁerror__mutmut_*",)}}
 SKIPPED = {".git", ".venv", ".venv-min", "build", "dist", "out", "docs", "benchmarks", "mutants",

@@ -109,3 +109,105 @@ def test_edge_samples_made_a_block_at_a_time_equal_all_at_once():
     t = np.einsum("ij,ij->i", every - V[u], V[v] - V[u]) / np.einsum("ij,ij->i", V[v] - V[u], V[v] - V[u])
     assert (t > 0).all() and (t < 1).all()
     np.testing.assert_allclose(np.cross(every - V[u], V[v] - V[u]), 0, atol=1e-12)
+
+
+# ----------------------------------------------------------------- the parts, each on its own
+from simplex_dual.core.nearest import (  # noqa: E402
+    TriangleNeighbourhoods,
+    nearest_among,
+    projected_distances,
+    shortest_altitudes,
+    triangle_table,
+)
+
+
+def test_projection_says_inside_exactly_where_the_nearest_point_is_inside():
+    rng = np.random.default_rng(5)
+    a, b, c = rng.normal(size=(3, 3, 400))
+    normal = np.cross(b - a, c - a, axis=0)
+    normal /= np.linalg.norm(normal, axis=0)
+    u, v = rng.uniform(-0.3, 1.0, size=(2, 400))           # barycentric: some inside, some outside
+    height = rng.normal(size=400)
+    p = a + u * (b - a) + v * (c - a) + height * normal
+    truly_inside = (u >= 0) & (v >= 0) & (u + v <= 1)
+    rows = triangle_table(np.concatenate([a.T, b.T, c.T]), np.arange(1200).reshape(3, 400).T)
+    d, inside = projected_distances(p, rows, with_edges=True)
+    np.testing.assert_array_equal(inside, truly_inside)
+    np.testing.assert_allclose(d[inside], np.abs(height[inside]), rtol=1e-9)
+    np.testing.assert_allclose(d, point_triangle_distances(p, a, b, c), rtol=1e-9, atol=1e-12)
+    d_fast, _ = projected_distances(p, rows, with_edges=False)
+    assert np.isinf(d_fast[~inside]).all() and np.array_equal(d_fast[inside], d[inside])
+
+
+def test_a_degenerate_triangle_is_never_inside():
+    points = np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0]])
+    rows = triangle_table(points, np.array([[0, 1, 2]]))
+    d, inside = projected_distances(np.array([[1.0], [0.5], [0.0]]), rows, with_edges=True)
+    assert not inside[0] and d[0] == pytest.approx(0.5)
+
+
+def test_nearest_among_takes_the_nearest_candidate_and_its_inside_flag():
+    V, F = icosphere(1)
+    table = triangle_table(V, F)
+    sample = (V[F[7]].mean(axis=0) * 1.01)[None]           # just above triangle 7's center
+    d, inside = nearest_among(sample, np.array([[3, 7, 11]]), table)
+    a, b, c = (V[F[7, k]][:, None] for k in range(3))
+    assert d[0] == pytest.approx(point_triangle_distances(sample.T, a, b, c)[0]) and inside[0]
+
+
+@pytest.mark.parametrize("mesh", [icosphere(2), open_cap(3), torus_grid(10, 6)], ids=["sphere", "open", "torus"])
+def test_neighbourhoods_are_the_triangles_across_edges_and_around_vertices(mesh):
+    V, F = mesh
+    near = TriangleNeighbourhoods.of(F, len(V))
+    np.testing.assert_array_equal(near.neighbours[:, 0], np.arange(len(F)))
+    for t in range(0, len(F), 7):
+        for k in range(3):
+            other = near.neighbours[t, 1 + k]
+            edge = {F[t, k], F[t, (k + 1) % 3]}
+            assert other == t or (edge <= set(F[other]) and other != t)   # across edge k, or itself on a border
+    for v in range(0, len(V), 5):
+        ring = near.ring[near.ring_offsets[v]:near.ring_offsets[v + 1]]
+        np.testing.assert_array_equal(np.sort(ring), np.flatnonzero((F == v).any(axis=1)))
+    edges = np.array([[F[t, 0], F[t, 1]] for t in range(0, len(F), 9)])
+    sides = near.edge_sides(edges)
+    for (u, w), pair in zip(edges, sides):
+        assert all({u, w} <= set(F[s]) for s in pair)
+
+
+def test_shortest_altitude_is_twice_the_area_over_the_longest_edge():
+    points = np.array([[0.0, 0, 0], [4, 0, 0], [0, 3, 0], [1, 1, 1], [2, 2, 2], [3, 3, 3]])
+    altitudes = shortest_altitudes(points, np.array([[0, 1, 2], [3, 4, 5]]))
+    assert altitudes[0] == pytest.approx(2 * 6 / 5) and altitudes[1] == 0.0
+
+
+def test_a_small_uniform_move_is_vouched_for_everywhere_and_exact():
+    """B = A scaled by 1 + 1e-6: every sample's nearest point is inside its own triangle, nothing
+    goes to the exact query, and the distances are the move itself."""
+    V, F = icosphere(3)
+    moved = V * (1 + 1e-6)
+    calls, done = [], []
+    surface = CorrespondingSurface(moved, F, V, lambda p: calls.append(len(p)) or np.zeros(len(p)),
+                                   progress=lambda k, n: done.append((k, n)))
+    sites = measurement.metro_sample_sites(V, F, 20 * len(F))
+    d_faces = surface.on_triangles(sites.face_points, sites.triangle_of_sample)
+    d_edges = surface.on_edges(sites)
+    d_vertices = surface.at_vertices(sites.vertex_points, sites.vertices)
+    assert calls == [] and surface.exact_queries == 0
+    # Each vertex moved by 1e-6 along the normal: the tilted triangles around it come a little nearer.
+    assert (d_vertices <= 1e-6 * (1 + 1e-9)).all() and (d_vertices > 0.99e-6).all()
+    assert (d_faces < 1e-6 * (1 + 1e-6)).all() and (d_edges < 1e-6 * (1 + 1e-6)).all() and d_faces.min() > 0
+    assert done and done[-1][0] == done[-1][1] and all(k <= n for k, n in done)
+
+
+def test_a_turned_triangle_is_never_vouched_for():
+    """A vertex flipped through its neighbours turns its triangles by more than MAX_TURN: their samples
+    go to the exact query even where the local distance looks small."""
+    V, F = icosphere(2)
+    moved = V.copy()
+    moved[0] *= 0.5                                          # the vertex pushed halfway to the center
+    calls = []
+    surface = CorrespondingSurface(moved, F, V, lambda p: calls.append(len(p)) or np.zeros(len(p)))
+    ring = np.flatnonzero((F == 0).any(axis=1))
+    assert (surface.altitude[ring] == 0).all() and (surface.altitude[np.setdiff1d(np.arange(len(F)), ring)] > 0).all()
+    surface.on_triangles(V[F[ring]].mean(axis=1), ring)
+    assert sum(calls) == ring.size
