@@ -20,7 +20,7 @@ import numpy as np
 
 from ..blender.conversion import CONVERTERS, TO_SIMPLEX, TO_TRIANGLES
 from ..blender.file_io import imported_mesh, read_mesh_arrays, write_mesh, write_text
-from ..blender.mesh_data import mesh_points, mesh_polygons, new_mesh, triangulated_polygons
+from ..blender.mesh_data import mesh_points, mesh_polygons, new_mesh, set_point_colors, triangulated_polygons
 from ..blender.nearest import surface_distance
 from ..blender.render import ColorScale, render_colored
 from ..core import DEFAULT_W, colormap, cycle_errors
@@ -32,9 +32,7 @@ def write_colored(points, corner_verts, offsets, rgba, path):
     """The original mesh with its distance colors as a PLY (sRGB vertex colors); returns the file name."""
     mesh = new_mesh("colored", points, corner_verts, offsets)
     try:
-        colors = mesh.color_attributes.new("distance", "FLOAT_COLOR", "POINT")
-        colors.data.foreach_set("color", rgba.astype(np.float32).ravel())
-        mesh.color_attributes.active_color = colors
+        set_point_colors(mesh, "distance", rgba)
         write_mesh(mesh, path, colors="SRGB")
     finally:
         bpy.data.meshes.remove(mesh)

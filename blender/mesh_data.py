@@ -219,3 +219,15 @@ def object_mesh(obj, depsgraph, evaluated):
         return obj.data, lambda: None
     evaluated_object = obj.evaluated_get(depsgraph)
     return evaluated_object.to_mesh(), evaluated_object.to_mesh_clear
+
+
+def set_point_colors(mesh, name, rgba):
+    """Store (n, 4) linear RGBA as the FLOAT_COLOR point attribute ``name`` (replacing one of that
+    name) and make it the active color attribute; returns the attribute."""
+    old = mesh.color_attributes.get(name)
+    if old is not None:
+        mesh.color_attributes.remove(old)
+    attribute = mesh.color_attributes.new(name, "FLOAT_COLOR", "POINT")
+    attribute.data.foreach_set("color", np.ascontiguousarray(rgba, dtype=np.float32).ravel())
+    mesh.color_attributes.active_color = attribute
+    return attribute

@@ -19,7 +19,7 @@ from mathutils import Matrix, Vector
 
 from ..core import colormap, face_offsets_of_triangles
 from .file_io import blender_output_silenced
-from .mesh_data import new_mesh
+from .mesh_data import new_mesh, set_point_colors
 
 IMAGE_SIZE = (800, 600)
 LEGEND_BAND = 0.17  # fraction of the image height below the model kept for the color bar and its labels
@@ -124,16 +124,14 @@ def frame_camera(camera, points, aspect, direction, up, band=LEGEND_BAND):
 def colored_mesh(name, points, corner_verts, face_offsets, rgba):
     """A new mesh with a point color attribute ``rgba`` (n, 4) linear, made the active one."""
     mesh = new_mesh(name, points, corner_verts, face_offsets)
-    colors = mesh.color_attributes.new("color", "FLOAT_COLOR", "POINT")
-    colors.data.foreach_set("color", np.ascontiguousarray(rgba, dtype=np.float32).ravel())
-    mesh.color_attributes.active_color = colors
+    set_point_colors(mesh, "color", rgba)
     return mesh
 
 
 def text_mesh(text, height, align):
-    """A flat mesh of ``text`` (Blender's built-in font), ``height`` world units tall, black.
+    """A new flat mesh of ``text`` (Blender's built-in font), ``height`` world units tall, black.
 
-    Returns (mesh, (width, height) of its bounds). ``align``: 'LEFT' | 'CENTER' | 'RIGHT'.
+    ``align``: 'LEFT' | 'CENTER' | 'RIGHT'.
     """
     curve = bpy.data.curves.new("simplex_dual_text", "FONT")
     curve.body, curve.size, curve.align_x = text, height, align
@@ -143,10 +141,7 @@ def text_mesh(text, height, align):
     finally:
         bpy.data.objects.remove(holder)
         bpy.data.curves.remove(curve)
-    rgba = np.tile(TEXT_BLACK, (len(mesh.vertices), 1))
-    colors = mesh.color_attributes.new("color", "FLOAT_COLOR", "POINT")
-    colors.data.foreach_set("color", rgba.astype(np.float32).ravel())
-    mesh.color_attributes.active_color = colors
+    set_point_colors(mesh, "color", np.tile(TEXT_BLACK, (len(mesh.vertices), 1)))
     return mesh
 
 

@@ -29,11 +29,8 @@ from .geometry import cross, dot
 BLOCK = 1 << 18  # samples per block: bounds the temporaries to about 100 MB at any mesh size
 
 
-def point_triangle_distances(p, a, b, c, with_inside=False):
+def point_triangle_distances(p, a, b, c):
     """(s,) Euclidean distance from points p to triangles (a, b, c), row by row; all (3, s).
-
-    ``with_inside`` also returns (s,) bool: whether the nearest point is inside the
-    triangle (the projection on its plane), not on an edge.
 
     Inside the triangle's prism the distance is the height above its plane, else the
     distance to the nearest of its three edges (clamped segments). Degenerate triangles
@@ -49,8 +46,7 @@ def point_triangle_distances(p, a, b, c, with_inside=False):
     with np.errstate(divide="ignore", invalid="ignore"):
         height = np.abs(dot(ap, normal)) / np.sqrt(n2)
     edge = np.minimum(np.minimum(segment_distances(ap, ab), segment_distances(bp, bc)), segment_distances(cp, ca))
-    distance = np.where(inside, height, edge)
-    return (distance, inside) if with_inside else distance
+    return np.where(inside, height, edge)
 
 
 def segment_distances(offset, direction):

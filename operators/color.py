@@ -5,63 +5,23 @@
 """Color a mesh by a per-vertex quantity, show it, and overlay original and result (paper Figs. 8-9)."""
 
 import bpy
-import numpy as np
 from bpy.props import EnumProperty
 from mathutils import Matrix
 
-from ..blender.coloring import FIELDS, KIND, LABEL, attribute_name, field_values, write_colors
+from ..blender.coloring import (
+    FIELDS,
+    KIND,
+    LABEL,
+    attribute_name,
+    distance_target,
+    distance_work,
+    field_values,
+    write_colors,
+)
 from ..blender.mesh_data import mesh_points, mesh_polygons
-from ..blender.nearest import distance_query
 from ..blender.source_link import source_of
-from ..core import MeshError, finite_range, round_trip_of_arrays, symmetric_range
+from ..core import MeshError, finite_range, symmetric_range
 from .options import CORE_METHOD, ActiveMeshInObjectMode, JobOperator, refuse
-
-QUERY_CHUNK = 4096  # points per BVH query between progress reports: 20-40 ms (5-10 us a point), so Esc answers soon
-
-
-def distance_target(obj, reference):
-    """What the Distance colors of ``obj`` measure to, read from Blender (main thread):
-    ``reference`` as (points in ``obj``'s frame, corner_verts, face_offsets), or None for
-    the round trip of ``obj`` itself. The same surface :func:`..blender.coloring.field_values` uses."""
-    if reference is None:
-        return None
-    points, corner_verts, offsets = mesh_points(reference.data), *mesh_polygons(reference.data)
-    to_local = obj.matrix_world.inverted() @ reference.matrix_world
-    rotation, translation = np.array(to_local.to_3x3()), np.array(to_local.translation)
-    return points @ rotation.T + translation, corner_verts, offsets
-
-
-def chunked_query(query, report, fraction, text):
-    """``query`` ((s, 3) points -> (s,) nearest-point distances) asked QUERY_CHUNK points at a
-    time, with ``report(fraction(done, total), text)`` after each chunk (which may cancel)."""
-
-    def distances(points):
-        out = np.empty(len(points))
-        for start in range(0, len(points), QUERY_CHUNK):
-            stop = min(start + QUERY_CHUNK, len(points))
-            out[start:stop] = query(points[start:stop])
-            report(fraction(stop, len(points)), f"{text}, {stop:,} of {len(points):,}")
-        return out
-
-    return distances
-
-
-def distance_work(points, corner_verts, face_offsets, target, method, w):
-    """The work of the Distance colors on arrays (a :class:`.options.Job`'s ``work``): the (n,)
-    distance of each of (n, 3) ``points`` to ``target`` (see :func:`distance_target`), or to
-    the round trip of the mesh when ``target`` is None."""
-
-    def work(report):
-        surface = target
-        if surface is None:
-            report(0.0, "Converting to the dual mesh and back")
-            surface = round_trip_of_arrays(points, corner_verts, face_offsets, method, w)[1]
-        report(0.1, "Building the search tree")
-        query = chunked_query(distance_query(surface), report, lambda done, total: 0.1 + 0.9 * done / total,
-                              "Measuring vertex distances")
-        return query(points)
-
-    return work
 
 
 class OBJECT_OT_simplex_dual_color_by(ActiveMeshInObjectMode, JobOperator, bpy.types.Operator):
@@ -85,7 +45,7 @@ class OBJECT_OT_simplex_dual_color_by(ActiveMeshInObjectMode, JobOperator, bpy.t
         self.subject, self.colored = obj.name, obj
         if self.field != "DISTANCE":  # numpy throughout, well under a second: computed here
             try:
-                values = field_values(obj, self.field, reference, method, settings.w)
+                values = field_values(obj, self.field)
             except MeshError as error:
                 self.report({"ERROR"}, f"{obj.name}: {error}.")
                 return None

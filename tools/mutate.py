@@ -43,7 +43,7 @@ CONFIGS = ROOT / "tools" / "mutation"
 # Per suite: environment, and the mutants to run (mutmut name patterns; all of only_mutate's when empty).
 # The command line's suite runs the functions on its error paths: argument checks, planning,
 # refusals, main's handlers (the commands' happy paths are the report and paper tests' job).
-CLI_ERROR_PATHS = ("main", "about", "check_method", "check_inputs", "refuse_input_targets", "check_folder_target",
+CLI_ERROR_PATHS = ("main", "about", "check_inputs", "refuse_input_targets", "check_folder_target",
                    "plan_conversions", "read_arrays", "write_json", "check_json_target")
 SUITES = {"core": {"env": {"SIMPLEX_DUAL_NO_BPY": "1"}, "mutants": ()},
           # The local nearest-point search against its own tests (left out of core: they take 3 s).
