@@ -368,7 +368,12 @@ def test_a_worker_killed_mid_run_loses_nothing_and_leaves_no_stray_file(fault_cl
     assert digests(out) == {**digests(expected), old.name: digests(out)[old.name]}
     assert strays(out) == [old.name]
     assert summary["lost_workers"] == [victim]
-    assert summary["stray_temporaries_removed"] == [str(out / ".simplex_dual-cut0ff_1.ply")]
+    # The cut write planted above is removed; so may be the killed worker's own temporary, when the kill
+    # came during its write (CI saw it once): anything else removed would be a file this run did not leave.
+    removed = summary["stray_temporaries_removed"]
+    assert str(out / ".simplex_dual-cut0ff_1.ply") in removed
+    assert len(removed) <= 2 and all(os.path.dirname(path) == str(out) and TEMPORARY_NAME.match(os.path.basename(path))
+                                     and path != str(old) for path in removed), removed
     assert stdout.count(" -> ") == len(inputs) and error_lines(stderr) == []
 
 
