@@ -58,6 +58,7 @@ from ..core import (
 )
 from ..core.attributes import attribute_table
 from ..core.mesh_files import degenerate_faces, duplicate_faces
+from ..core.repair import not_repaired
 from .progress import Progress, cli_method, core_method
 
 PROG = "simplex_dual"
@@ -256,15 +257,24 @@ class InputError(Exception):
 
 
 REPAIRS = {"non_manifold_vertices": "splits them", "duplicate_faces": "removes them",
-           "degenerate_faces": "removes them", "inconsistent_orientation": "reorients the faces",
+           "degenerate_faces": "removes them",
+           "inconsistent_orientation": "reorients the faces of every orientable component",
            "non_manifold_edges": "opens them where their faces meet nowhere else"}
 
 
-def about(path, error, repairable=False):
-    """InputError 'PATH: problem', with the --repair hint where a repair would change the problem."""
+def about(path, error, repairable=False, notes=()):
+    """InputError 'PATH: problem', with the --repair hint where a repair would change the problem.
+
+    ``notes`` are the repair's own (after ``--repair``): an orientation it could not fix is a
+    non-orientable component (a Möbius band), which no repair can make convertible; say so.
+    """
     hint = ""
     if repairable and isinstance(error, MeshError) and error.kind in REPAIRS:
         hint = f"; --repair {REPAIRS[error.kind]}"
+    elif isinstance(error, MeshError) and error.kind == "inconsistent_orientation":
+        left = not_repaired(notes)
+        if left:
+            hint = f"; the surface is not orientable, so no orientation of its faces agrees (--repair {left[0]})"
     return InputError(f"{path}: {error}{hint}")
 
 
@@ -377,8 +387,8 @@ def convert_command(args):
             print(f"{source} -> {target}" + (f" ({'; '.join(notes)})" if notes else ""))
         except (FileError, MeshError) as error:
             if len(plan) == 1:
-                raise about(source, error, not args.repair) from None
-            print(f"{PROG}: error: {about(source, error, not args.repair)}", file=sys.stderr)
+                raise about(source, error, not args.repair, notes) from None
+            print(f"{PROG}: error: {about(source, error, not args.repair, notes)}", file=sys.stderr)
             failed += 1
     return 1 if failed else 0
 
@@ -388,7 +398,7 @@ def read_arrays(path, object_name=None, triangulate=False, repair=False, notes=N
     try:
         return read_mesh_arrays(path, object_name, triangulate, repair=repair, notes=notes, strict=strict)
     except (FileError, MeshError) as error:
-        raise about(path, error, not repair) from None
+        raise about(path, error, not repair, notes or ()) from None
 
 
 def write_json(destination, data, inputs=()):
@@ -430,7 +440,7 @@ def cycle_command(args):
     try:
         rows = cycle_errors(V, F, args.cycles, core_method(args.method), args.w, progress, refine=args.refine)
     except MeshError as error:
-        raise about(args.input, error, not args.repair) from None
+        raise about(args.input, error, not args.repair, notes) from None
     data = {"method": args.method, "w": args.w, "input": args.input, "cycles": rows}
     if args.repair:
         data["repaired"] = notes
@@ -536,11 +546,12 @@ def report_command(args):
     for path in args.inputs:  # every input is read and validated before anything is written
         try:
             check_inputs([path])
-            V, _, _, F = read_arrays(path, triangulate=True, repair=args.repair)
+            notes = []
+            V, _, _, F = read_arrays(path, triangulate=True, repair=args.repair, notes=notes)
             try:
                 DualTopology.from_triangles(F, len(V))
             except MeshError as error:
-                raise about(path, error, not args.repair) from None
+                raise about(path, error, not args.repair, notes) from None
         except InputError as error:
             print(f"{PROG}: error: {error}", file=sys.stderr)
             failures.append({"input": path, "error": str(error).removeprefix(f"{path}: ")})

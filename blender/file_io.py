@@ -37,15 +37,29 @@ from ..core.attributes import Attribute, PolygonMesh
 from ..core.colormap import srgb_to_linear
 from ..core.mesh_files import FileError, check_mesh, read_mesh
 from ..core.mesh_files import write_mesh as write_mesh_file
+from ..core.repair import not_repaired
 from ..core.repair import repair as repair_mesh
-from .attributes import read_attributes, set_color_flags, write_attributes
+from .attributes import (
+    color_flags,
+    read_attributes,
+    read_shape_keys,
+    read_vertex_groups,
+    set_color_flags,
+    set_uv_flags,
+    uv_flags,
+    write_attributes,
+    write_shape_keys,
+    write_vertex_groups,
+)
 from .mesh_data import mesh_edges, mesh_points, mesh_polygons, new_mesh, triangulated_polygons
 
 FORMATS = (".ply", ".obj", ".stl", ".blend")
 
 __all__ = ["FORMATS", "FileError", "extension_of", "check_readable", "check_writable", "imported_mesh",
            "read_polygon_mesh", "read_mesh_arrays", "write_mesh", "write_polygon_mesh", "write_text",
-           "same_file", "polygon_mesh_of", "bpy_mesh_of", "blender_output_silenced"]
+           "same_file", "polygon_mesh_of", "bpy_mesh_of", "repaired_mesh", "blender_output_silenced"]
+
+SHAPE_KEY_COPY = "simplex_dual_shape_key_"  # names of the temporary POINT attributes shape keys ride in
 
 
 def extension_of(path):
@@ -126,12 +140,21 @@ def imported_mesh(path, object_name=None, *, repair=False, notes=None):
     Raises FileError (missing, unreadable, unknown type) or MeshError (the content).
     """
     ext = check_readable(path)
-    if ext == ".blend" and not repair:  # Blender's own mesh, refused as any file would be
+    if ext == ".blend":  # Blender's own mesh, refused as any file would be, or repaired with all it keeps
         with blend_mesh(path, object_name) as mesh:
             points, cv, offsets = mesh_points(mesh), *mesh_polygons(mesh)
-            check_mesh(PolygonMesh(points, cv, offsets))
+            check_mesh(PolygonMesh(points, cv, offsets), repairable=repair)
             del points, cv, offsets
-            yield mesh
+            repaired, repair_notes = repaired_mesh(mesh, mesh.name) if repair else (None, [])
+            if notes is not None:
+                notes.extend(repair_notes)
+            if repaired is None:
+                yield mesh
+                return
+        try:
+            yield repaired
+        finally:
+            bpy.data.meshes.remove(repaired)
         return
     polygon_mesh, repair_notes = read_polygon_mesh(path, object_name, repair)
     name = os.path.splitext(os.path.basename(path))[0]
@@ -249,6 +272,44 @@ def bpy_mesh_of(polygon_mesh, name):
         bpy.data.meshes.remove(mesh)
         raise
     return mesh, notes
+
+
+def repaired_mesh(mesh, name):
+    """(new bpy mesh or None, notes): :func:`core.repair.repair` of ``mesh`` with all it keeps.
+
+    Vertex groups and shape keys ride through the repair as POINT attributes, so they follow
+    their vertices (a split vertex's copies get its weights and key positions); UV and color
+    flags, custom properties and material slots are copied. None when the repair would change
+    nothing: no notes, or only what no repair can change (a non-orientable component).
+    """
+    polygon_mesh = polygon_mesh_of(mesh)
+    groups = read_vertex_groups(mesh)
+    shape_keys, _ = read_shape_keys(mesh)
+    key_names = list(shape_keys.co) if shape_keys is not None else []
+    attributes = dict(polygon_mesh.attributes)
+    attributes.update((group, Attribute("POINT", "FLOAT", weights)) for group, weights in groups.items())
+    attributes.update((f"{SHAPE_KEY_COPY}{k}", Attribute("POINT", "FLOAT_VECTOR", shape_keys.co[key]))
+                      for k, key in enumerate(key_names))
+    repaired, notes = repair_mesh(PolygonMesh(polygon_mesh.points, polygon_mesh.corner_verts,
+                                              polygon_mesh.face_offsets, polygon_mesh.edges, attributes))
+    if len(not_repaired(notes)) == len(notes):
+        return None, notes
+    co = {key: repaired.attributes.pop(f"{SHAPE_KEY_COPY}{k}").values for k, key in enumerate(key_names)}
+    result = new_mesh(name, repaired.points, repaired.corner_verts, repaired.face_offsets)
+    try:
+        refused = write_attributes(result, repaired.attributes)  # Blender's own types, BYTE_COLOR included
+        refused += write_vertex_groups(result, list(groups))
+        write_shape_keys(result, shape_keys, co)
+        set_uv_flags(result, *uv_flags(mesh))
+        set_color_flags(result, *color_flags(mesh))
+        for key in mesh.keys():
+            result[key] = mesh[key]
+        for material in mesh.materials:
+            result.materials.append(material)
+    except BaseException:
+        bpy.data.meshes.remove(result)
+        raise
+    return result, notes + refused
 
 
 def polygon_mesh_of(mesh, colors="NONE"):

@@ -69,6 +69,21 @@ def open_cap(level=3, z_cut=0.5):
     return V[used], remap[F]
 
 
+def mobius_band(around=24, across=3, width=0.6):
+    """A Möbius band: (V (around * across, 3), F), one boundary loop, non-orientable (no
+    choice of face orientations agrees: the last strip of triangles meets the first flipped)."""
+    u = np.repeat(np.linspace(0, 2 * np.pi, around, endpoint=False), across)
+    v = np.tile(np.linspace(-width / 2, width / 2, across), around)
+    V = np.stack([(1 + v * np.cos(u / 2)) * np.cos(u), (1 + v * np.cos(u / 2)) * np.sin(u), v * np.sin(u / 2)], 1)
+    i, j = np.meshgrid(np.arange(around), np.arange(across - 1), indexing="ij")
+    a = i * across + j
+    b = a + 1
+    c = np.where(i < around - 1, a + across, across - 1 - j)     # the next column; after the last, the first reversed
+    d = np.where(i < around - 1, b + across, across - 2 - j)
+    F = np.concatenate([np.stack([a, c, d], -1).reshape(-1, 3), np.stack([a, d, b], -1).reshape(-1, 3)])
+    return V, F
+
+
 def write_ply(path, V, faces):
     """ASCII PLY with (n, 3) vertices and a list of faces (each a sequence of indices)."""
     lines = ["ply", "format ascii 1.0", f"element vertex {len(V)}", "property float x", "property float y",

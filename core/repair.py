@@ -43,6 +43,13 @@ from .mesh_files import degenerate_faces, duplicate_faces
 from .mesh_stats import connected_components
 from .topology import corner_cycles, half_edges
 
+NOT_REPAIRED = "left "  # how the notes on what no repair can change begin (a non-orientable component)
+
+
+def not_repaired(notes):
+    """The notes of :func:`repair` on what it left as it was (a non-orientable component)."""
+    return [note for note in notes if note.startswith(NOT_REPAIRED)]
+
 
 def first_few(indices, noun, limit=5):
     """'face 3' or 'faces 3, 7, …': the first few of ``indices`` after a singular or plural noun."""
@@ -59,7 +66,9 @@ def repair(mesh):
     """(repaired PolygonMesh, list of one-line notes) of ``mesh``; see the module docstring.
 
     ``mesh`` must have finite points and face indices in range (the readers ensure it).
-    A mesh with nothing to repair comes back as it is, with no notes.
+    A mesh with nothing to repair comes back as it is, with no notes; one whose only
+    problem no repair can change (a non-orientable component) comes back as it is, with
+    that note (:func:`not_repaired`).
     """
     notes = []
     points = np.asarray(mesh.points, dtype=np.float64)
@@ -118,8 +127,8 @@ def repair(mesh):
         points = points[used]
         attributes = {name: Attribute(a.domain, a.data_type, a.values[used]) if a.domain == "POINT" else a
                       for name, a in attributes.items()}
-    if not notes:
-        return PolygonMesh(mesh.points, mesh.corner_verts, mesh.face_offsets, mesh.edges, dict(mesh.attributes)), []
+    if len(not_repaired(notes)) == len(notes):  # nothing changed: not even the EDGE attributes go
+        return PolygonMesh(mesh.points, mesh.corner_verts, mesh.face_offsets, mesh.edges, dict(mesh.attributes)), notes
     dropped = [name for name, a in mesh.attributes.items() if a.domain == "EDGE"]
     if dropped:
         notes.append(f"dropped the EDGE attributes {', '.join(dropped)} (the edges change)")
@@ -219,7 +228,7 @@ def orientation_flips(cv, offsets, input_faces):
                      f"{count_of(components, 'component')} consistently ({first_few(reversed_faces, 'face')})")
     if non_orientable.any():
         faces = input_faces[non_orientable[root_index]]
-        notes.append(f"left {count_of(int(non_orientable.sum()), 'non-orientable component')} as "
+        notes.append(f"{NOT_REPAIRED}{count_of(int(non_orientable.sum()), 'non-orientable component')} as "
                      f"{'it is' if non_orientable.sum() == 1 else 'they are'} ({first_few(faces, 'face')})")
     return flip, notes
 

@@ -6,9 +6,8 @@
 
 import bpy
 
-from ..blender.file_io import bpy_mesh_of, polygon_mesh_of
+from ..blender.file_io import repaired_mesh
 from ..blender.problems import forget_problem, problem_of, select_elements
-from ..core.repair import repair
 from .options import ActiveMeshInObjectMode, refuse
 
 
@@ -42,7 +41,8 @@ class MESH_OT_simplex_dual_select_problems(bpy.types.Operator):
 
 class OBJECT_OT_simplex_dual_make_convertible(ActiveMeshInObjectMode, bpy.types.Operator):
     """Repair the active mesh so that it converts: remove degenerate and duplicate faces, orient the faces
-    consistently, split vertices where separate fans meet, drop loose vertices (undoable)"""
+    consistently, split vertices where separate fans meet, drop loose vertices; attributes, vertex groups
+    and shape keys follow their elements (undoable)"""
 
     bl_idname = "object.simplex_dual_make_convertible"
     bl_label = "Make Convertible"
@@ -50,21 +50,21 @@ class OBJECT_OT_simplex_dual_make_convertible(ActiveMeshInObjectMode, bpy.types.
 
     def execute(self, context):
         obj = context.active_object
-        repaired, notes = repair(polygon_mesh_of(obj.data))
-        if not notes:
+        mesh, notes = repaired_mesh(obj.data, obj.data.name)
+        if mesh is None and notes:
+            self.report({"ERROR"}, f"{obj.name} cannot be made convertible: its surface is not orientable, so no "
+                                   f"orientation of its faces agrees ({'; '.join(notes)})")
+            return {"CANCELLED"}
+        if mesh is None:
             self.report({"INFO"}, f"{obj.name} has nothing to repair")
             return {"CANCELLED"}
-        mesh, refused = bpy_mesh_of(repaired, obj.data.name)
-        for material in obj.data.materials:
-            mesh.materials.append(material)
         old = obj.data
         obj.data = mesh
         if old.users == 0:
             bpy.data.meshes.remove(old)
         forget_problem(obj)
         # A repair changes the user's mesh (and its element order): a warning, never a quiet note.
-        lost = ["vertex groups and shape keys are not kept"] if old is not None else []
-        self.report({"WARNING"}, f"{obj.name}: " + "; ".join(notes + refused + lost))
+        self.report({"WARNING"}, f"{obj.name}: " + "; ".join(notes))
         return {"FINISHED"}
 
 

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from simplex_dual.core.attributes import PolygonMesh
-from simplex_dual.core.generators import icosphere, torus_grid, write_obj, write_ply
+from simplex_dual.core.generators import icosphere, mobius_band, torus_grid, write_obj, write_ply
 from simplex_dual.core.mesh_files import parse_mesh, read_mesh, write_mesh
 
 bpy = pytest.importorskip("bpy")
@@ -289,6 +289,47 @@ def test_repair_is_never_the_default_and_says_what_it_changed(capsys, tmp_path):
                                 "reversed 1 face to orient 1 component consistently (face 7)",
                                 f"dropped 1 loose vertex (in no face: vertex {len(V)})"]
     assert info["kind"] == "triangulation" and info["loose_vertices"] == 0 and info["duplicate_faces"] == 0
+
+
+def test_a_non_orientable_surface_is_refused_and_repair_says_it_cannot_help(capsys, tmp_path):
+    write_ply(tmp_path / "band.ply", *mobius_band())
+    refused(capsys, tmp_path, ("to-simplex", tmp_path / "band.ply", "-o", tmp_path / "sm.ply"),
+            "edges whose two faces disagree on orientation", "--repair reorients the faces of every orientable")
+    refused(capsys, tmp_path, ("to-simplex", tmp_path / "band.ply", "--repair", "-o", tmp_path / "sm.ply"),
+            "the surface is not orientable, so no orientation of its faces agrees",
+            "--repair left 1 non-orientable component as it is (faces 0, 1, 2, 3, 4, …)")
+    status, out, err = run(capsys, "report", tmp_path / "band.ply", "--repair", "-o", tmp_path / "report")
+    assert status == 1 and "the surface is not orientable" in err
+
+
+def test_repair_of_a_blend_keeps_its_vertex_groups_and_shape_keys(tmp_path):
+    """A .blend input keeps what only Blender holds (vertex groups, shape keys) through --repair."""
+    from simplex_dual.blender.attributes import read_shape_keys, read_vertex_groups
+    from simplex_dual.blender.file_io import imported_mesh
+
+    V, F = torus_grid(12, 8)
+    faces = np.concatenate([F, F[[3]]])                       # a duplicate face: refused without --repair
+    mesh = bpy.data.meshes.new("Scan")
+    mesh.from_pydata(V.tolist(), [], faces.tolist())
+    obj = bpy.data.objects.new("Scan", mesh)
+    weights = np.linspace(0.1, 0.9, len(V))
+    group = obj.vertex_groups.new(name="Hip")
+    for index, weight in enumerate(weights):
+        group.add([index], float(weight), "REPLACE")
+    obj.shape_key_add(name="Basis", from_mix=False)
+    obj.shape_key_add(name="Lift", from_mix=False).data.foreach_set("co", (V + [0, 0, 1.0]).astype(np.float32).ravel())
+    path = tmp_path / "scan.blend"
+    bpy.data.libraries.write(str(path), {obj})
+    bpy.data.objects.remove(obj)
+    bpy.data.meshes.remove(mesh)
+    notes = []
+    with imported_mesh(str(path), repair=True, notes=notes) as repaired:
+        assert notes == [f"removed 1 duplicate face (face {len(F)} repeats 3)"]
+        assert len(repaired.polygons) == len(F)
+        groups = read_vertex_groups(repaired)
+        shape_keys, _ = read_shape_keys(repaired)
+    assert list(groups) == ["Hip"] and np.allclose(groups["Hip"], weights, atol=1e-6)
+    assert list(shape_keys.co) == ["Basis", "Lift"] and np.allclose(shape_keys.co["Lift"], V + [0, 0, 1.0], atol=1e-6)
 
 
 # --- fuzz through the command line -------------------------------------------------------------
