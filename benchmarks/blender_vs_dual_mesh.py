@@ -4,18 +4,17 @@
 
 """The operators end to end against Blender's Geometry Nodes Dual Mesh node (C++, center of mass).
 
-One process, the installed extension zip (dist/), a 327,680-triangle icosphere
-(Blender's primitive, subdivisions 8). The machine may be shared and loaded, so the ratio is
+One process, the extension built from this tree and installed (benchmarks/extension.py), a
+327,680-triangle icosphere (Blender's primitive, subdivisions 8). The machine may be shared and loaded, so the ratio is
 the median of paired ratios: each operator run is timed between two node evaluations and
 divided by their mean (REPEATS pairs, interleaved); the times printed are medians.
-The last line times the installed core alone on the same arrays: the floor under the
-operators, whatever the Blender side costs.
+The last lines time the installed core alone on the same arrays: the floor under the
+operators, whatever the Blender side costs; in float32, the operators' precision (Blender's
+positions as they are, blender/conversion.py PRECISIONS), and in float64 for reference.
 
-    make build && .venv/bin/python benchmarks/blender_vs_dual_mesh.py
+    .venv/bin/python benchmarks/blender_vs_dual_mesh.py
 """
 
-import glob
-import importlib
 import os
 import sys
 import tempfile
@@ -24,6 +23,7 @@ os.environ.setdefault("BLENDER_USER_RESOURCES", tempfile.mkdtemp(prefix="simplex
 
 import bpy  # noqa: E402
 import numpy as np  # noqa: E402
+from extension import install_extension  # noqa: E402
 from timing import median_seconds  # noqa: E402
 
 REPEATS = 9
@@ -93,14 +93,13 @@ def paired(obj, tree, operator):
     return float(np.median(node_times)), float(np.median(our_times)), float(np.median(ratios)), results[-1]
 
 
-def core_seconds(sphere, simplex):
-    """Median times of the installed extension's core alone on the two meshes' arrays (no Blender I/O,
-    no attributes): the floor under the operators' times."""
-    extension = importlib.import_module("bl_ext.user_default.simplex_dual")
+def core_seconds(extension, sphere, simplex, dtype):
+    """Median times of the installed extension's core alone on the two meshes' arrays, positions in
+    ``dtype`` (no Blender I/O, no attributes): the floor under the operators' times."""
     core, mesh_data = extension.core, extension.blender.mesh_data
     triangles = mesh_data.mesh_polygons(sphere.data)[0].reshape(-1, 3)
-    to_simplex = (mesh_data.mesh_points(sphere.data), triangles)
-    to_triangles = (mesh_data.mesh_points(simplex.data), *mesh_data.mesh_polygons(simplex.data),
+    to_simplex = (mesh_data.mesh_points(sphere.data, dtype), triangles)
+    to_triangles = (mesh_data.mesh_points(simplex.data, dtype), *mesh_data.mesh_polygons(simplex.data),
                     mesh_data.get_attribute(simplex.data, "simplex_lead_face").astype(np.int64))
     sphere_edges, simplex_edges = (lambda: mesh_data.mesh_corner_edges(sphere.data),
                                    lambda: mesh_data.mesh_corner_edges(simplex.data))
@@ -109,8 +108,7 @@ def core_seconds(sphere, simplex):
 
 
 def main():
-    (zip_path,) = glob.glob(os.path.join(os.path.dirname(__file__), "..", "dist", "simplex_dual-*.zip"))
-    bpy.ops.extensions.package_install_files(filepath=zip_path, repo="user_default", enable_on_install=True)
+    extension = install_extension()
     bpy.ops.wm.read_homefile(use_empty=True)
     bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=8)
     sphere = bpy.context.active_object
@@ -122,9 +120,10 @@ def main():
     node_sm, ours_sm, ratio_sm, _ = paired(simplex, tree, bpy.ops.object.to_triangulation)
     print(f"simplex -> triangulation: Dual Mesh node {node_sm:.3f} s, object.to_triangulation (tangent planes) "
           f"{ours_sm:.3f} s, median paired ratio {ratio_sm:.2f}")
-    core_tm, core_sm = core_seconds(sphere, simplex)
-    print(f"the core alone (no Blender I/O, no attributes): to_simplex {core_tm:.3f} s = {core_tm / node_tm:.2f} x "
-          f"the node, to_triangles {core_sm:.3f} s = {core_sm / node_sm:.2f} x the node")
+    for dtype in (np.float32, np.float64):
+        core_tm, core_sm = core_seconds(extension, sphere, simplex, dtype)
+        print(f"the core alone, {np.dtype(dtype).name} (no Blender I/O, no attributes): to_simplex {core_tm:.3f} s = "
+              f"{core_tm / node_tm:.2f} x the node, to_triangles {core_sm:.3f} s = {core_sm / node_sm:.2f} x the node")
     return {"to_simplex_ratio": ratio_tm, "to_triangulation_ratio": ratio_sm,
             "node_to_simplex_s": node_tm, "ours_to_simplex_s": ours_tm,
             "node_to_triangulation_s": node_sm, "ours_to_triangulation_s": ours_sm}

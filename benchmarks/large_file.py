@@ -10,7 +10,8 @@ process imports bpy, resets its peak resident set (``/proc/self/clear_refs``), a
 each run's wall time and peak RSS (VmHWM: the whole process, Blender included), their
 medians, the RSS of the process with bpy loaded before any run, and the file sizes.
 The target of issue 12 is a peak under 1 GB (it was 1.2-1.35 GB with Blender's importer
-and exporter, at 7-8 s a run).
+and exporter, at 7-8 s a run). Units: MiB = 2**20 bytes (what /proc reports, in KiB), GB =
+10**9 bytes; 1 GB = 953.7 MiB.
 
     .venv/bin/python benchmarks/large_file.py [--runs N] [--ascii]
 """
@@ -81,7 +82,7 @@ def main():
     print(f"input {os.path.getsize(source) / 1e6:.1f} MB ({'ascii' if args.ascii else 'binary'}), "
           f"output {os.path.getsize(target) / 1e6:.1f} MB; RSS with bpy loaded {baseline / 1024:.0f} MiB")
     print(f"median {np.median(times):.2f} s, median peak RSS {np.median(peaks) / 1024:.0f} MiB "
-          f"({np.median(peaks) * 1024 / 1e9:.2f} GB; target < 1 GB)")
+          f"= {np.median(peaks) * 1024 / 1e9:.3f} GB (target < 1 GB = {1e9 / 2**20:.1f} MiB)")
     for name in os.listdir(folder):
         os.remove(os.path.join(folder, name))
     os.rmdir(folder)

@@ -52,6 +52,15 @@ from .attributes import (
 )
 from .mesh_data import mesh_corner_edges, mesh_edges, mesh_points, mesh_polygons, new_mesh, triangulated_mesh
 
+# The precisions a conversion computes in: Blender holds positions in float32, and the core
+# computes in the precision of the positions it is given. float32 (the operators) halves the
+# bytes of every gather and elementwise pass (0.7-0.85x the core's time at 327,680 triangles) and
+# moves no point by more than 1e-6 of the bounding-box diagonal (tests/core/test_float32_path.py);
+# float64 (the default: the batch command, whose results docs/results.md prints) is the
+# reference. Refinement computes in float64 either way (its exact Jacobian).
+PRECISIONS = (np.float32, np.float64)
+OPERATOR_DTYPE = np.float32   # the operators' (Convert, Update from Source: the same result for the same mesh)
+
 CUSTOM_NORMALS_WARNING = ("custom split normals are not kept (they belong to the old geometry); "
                           "the result is shaded by its own sharp edges and flat faces")
 
@@ -80,19 +89,25 @@ class SourceMesh:
     warnings: list
 
 
-def read_checked_points(mesh):
-    points = mesh_points(mesh)
-    if points.shape[0] == 0 or len(mesh.polygons) == 0:
+def check_not_empty(mesh):
+    if len(mesh.vertices) == 0 or len(mesh.polygons) == 0:
         raise MeshError("empty", "the mesh has no faces")
-    return points
 
 
-def read_source(mesh, topology_mesh=None):
+def read_checked_points(mesh, dtype=np.float64):
+    check_not_empty(mesh)
+    return mesh_points(mesh, dtype)
+
+
+def read_source(mesh, topology_mesh=None, dtype=np.float64):
     """Read ``mesh`` for conversion; its faces, edges and attributes from ``topology_mesh`` when
-    given (the triangulated copy: same vertices), vertex groups and shape keys from ``mesh``."""
+    given (the triangulated copy: same vertices), vertex groups and shape keys from ``mesh``.
+    ``dtype``: of the positions, the precision the core computes in (see :data:`PRECISIONS`)."""
     topology_mesh = mesh if topology_mesh is None else topology_mesh
-    points = read_checked_points(mesh)
-    corner_verts, offsets = mesh_polygons(topology_mesh)
+    points = read_checked_points(mesh, dtype)
+    # int32 indices, as Blender holds them: the core takes them without widening (issue 12's
+    # 2-million-triangle peak: 961 -> 861 MiB with them, benchmarks/large_file.py)
+    corner_verts, offsets = mesh_polygons(topology_mesh, np.int32)
     attributes, skipped = read_attributes(topology_mesh, leave_out=(ANGLE, METRIC, RADIUS, ROLE))  # recomputed
     warnings = [f"attribute {name!r} is not kept (its data type cannot cross)" for name in skipped]
     groups = read_vertex_groups(mesh)
@@ -104,8 +119,8 @@ def read_source(mesh, topology_mesh=None):
     if "custom_normal" in mesh.attributes or getattr(mesh, "has_custom_normals", False):
         warnings.append(CUSTOM_NORMALS_WARNING)
     record = mesh_record(mesh)
-    polygon_mesh = PolygonMesh(points, corner_verts, offsets, mesh_edges(topology_mesh), attributes)
-    return SourceMesh(polygon_mesh, mesh_corner_edges(topology_mesh), list(groups),
+    polygon_mesh = PolygonMesh(points, corner_verts, offsets, mesh_edges(topology_mesh, np.int32), attributes)
+    return SourceMesh(polygon_mesh, mesh_corner_edges(topology_mesh, np.int32), list(groups),
                       list(record.get("stashed_vertex_groups", [])), shape_keys, uv_flags(mesh),
                       color_flags(mesh), record, warnings)
 
@@ -154,14 +169,16 @@ def build_result(name, dual, source):
     return result, warnings
 
 
-def simplex_from_mesh(mesh, name, method, w, refine=0):
+def simplex_from_mesh(mesh, name, method, w, refine=0, dtype=np.float64):
     """Triangulation (quads and n-gons are triangulated first) -> new simplex mesh.
 
     ``refine``: iterations of the refined inverse (core.refine; 0: the paper's single pass).
+    ``dtype``: np.float64 (default: the batch command and the paper's results) or np.float32
+    (the operators): see :data:`PRECISIONS`.
     """
-    read_checked_points(mesh)
+    check_not_empty(mesh)
     with triangulated_mesh(mesh) as (triangles, split):
-        source = read_source(mesh, triangles)
+        source = read_source(mesh, triangles, dtype)
     dual = convert_source(source, TO_SIMPLEX, method, w, refine)
     release_scratch(dual, source)
     result, warnings = build_result(name, dual, source)
@@ -169,9 +186,9 @@ def simplex_from_mesh(mesh, name, method, w, refine=0):
     return Conversion(result, notes + dual.notes, source.warnings + warnings)
 
 
-def triangles_from_mesh(mesh, name, method, w, refine=0):
-    """Simplex mesh -> new triangulation. A mesh of triangles is refused as such. ``refine`` as above."""
-    source = read_source(mesh)
+def triangles_from_mesh(mesh, name, method, w, refine=0, dtype=np.float64):
+    """Simplex mesh -> new triangulation. A mesh of triangles is refused as such. ``refine``, ``dtype`` as above."""
+    source = read_source(mesh, dtype=dtype)
     try:
         dual = convert_source(source, TO_TRIANGLES, method, w, refine)
     except MeshError as error:

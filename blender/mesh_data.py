@@ -12,18 +12,21 @@ import numpy as np
 from ..core import mesh_statistics
 
 
-def mesh_points(mesh):
-    """(n, 3) float64 vertex positions."""
+def mesh_points(mesh, dtype=np.float64):
+    """(n, 3) vertex positions, float64 by default; ``dtype=np.float32`` gives Blender's own values
+    without the widening copy (the conversions compute in float32 then, see :func:`..core.to_simplex`)."""
     co = np.empty(3 * len(mesh.vertices), dtype=np.float32)
     if co.size:  # an empty mesh has no position attribute at all
         mesh.attributes["position"].data.foreach_get("vector", co)
-    return co.reshape(-1, 3).astype(np.float64)
+    return co.reshape(-1, 3).astype(dtype, copy=False)
 
 
-def mesh_polygons(mesh):
-    """(corner_verts (k,) int64, face_offsets (f+1,) int64) of a mesh's faces.
+def mesh_polygons(mesh, dtype=np.int64):
+    """(corner_verts (k,), face_offsets (f+1,)) of a mesh's faces, int64 by default.
 
-    Through the generic attribute API (a copy, ~200x faster than ``loops.foreach_get``);
+    ``dtype=np.int32``: Blender's own arrays without the widening copy (the conversions:
+    the core takes int32 indices, and at 2 million triangles the copies were 70 MiB of the
+    peak). Through the generic attribute API (a copy, ~200x faster than ``loops.foreach_get``);
     a mesh with 3 corners per face needs no offsets read at all.
     """
     k, f = len(mesh.loops), len(mesh.polygons)
@@ -31,28 +34,28 @@ def mesh_polygons(mesh):
     if k:
         mesh.attributes[".corner_vert"].data.foreach_get("value", corner_verts)
     if k == 3 * f:
-        return corner_verts.astype(np.int64), np.arange(0, k + 1, 3, dtype=np.int64)
+        return corner_verts.astype(dtype, copy=False), np.arange(0, k + 1, 3, dtype=dtype)
     starts = np.empty(f, dtype=np.int32)
     mesh.polygons.foreach_get("loop_start", starts)
-    return corner_verts.astype(np.int64), np.append(starts, k).astype(np.int64)
+    return corner_verts.astype(dtype, copy=False), np.append(starts, k).astype(dtype, copy=False)
 
 
-def mesh_corner_edges(mesh):
-    """(k,) int64 edge index of every face corner (Blender's ``.corner_edge``), or None if absent."""
+def mesh_corner_edges(mesh, dtype=np.int64):
+    """(k,) edge index of every face corner (Blender's ``.corner_edge``), or None if absent; ``dtype`` as above."""
     attribute = mesh.attributes.get(".corner_edge")
     if attribute is None or len(attribute.data) != len(mesh.loops):
         return None
     corner_edges = np.empty(len(mesh.loops), dtype=np.int32)
     attribute.data.foreach_get("value", corner_edges)
-    return corner_edges.astype(np.int64)
+    return corner_edges.astype(dtype, copy=False)
 
 
-def mesh_edges(mesh):
-    """(e, 2) int64 vertex pairs of a mesh's edges, in its own order (Blender's ``.edge_verts``)."""
+def mesh_edges(mesh, dtype=np.int64):
+    """(e, 2) vertex pairs of a mesh's edges, in its own order (Blender's ``.edge_verts``); ``dtype`` as above."""
     edges = np.empty(2 * len(mesh.edges), dtype=np.int32)
     if edges.size:
         mesh.attributes[".edge_verts"].data.foreach_get("value", edges)
-    return edges.reshape(-1, 2).astype(np.int64)
+    return edges.reshape(-1, 2).astype(dtype, copy=False)
 
 
 def new_mesh(name, points, corner_verts, face_offsets, edges=None, corner_edge=None):
@@ -70,8 +73,8 @@ def new_mesh(name, points, corner_verts, face_offsets, edges=None, corner_edge=N
     if points.size:
         mesh.attributes["position"].data.foreach_set("vector", np.ascontiguousarray(points, dtype=np.float32).ravel())
     if corner_verts.size:
-        mesh.attributes[".corner_vert"].data.foreach_set("value", corner_verts.astype(np.int32))
-    mesh.polygons.foreach_set("loop_start", face_offsets[:-1].astype(np.int32))
+        mesh.attributes[".corner_vert"].data.foreach_set("value", np.asarray(corner_verts, dtype=np.int32))
+    mesh.polygons.foreach_set("loop_start", np.asarray(face_offsets[:-1], dtype=np.int32))  # int32 given: no copy
     if edges is None:
         mesh.update(calc_edges=True)
         return mesh

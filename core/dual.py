@@ -41,8 +41,8 @@ from .tangent_planes import DEFAULT_SHARPEN, DEFAULT_W
 class SimplexMesh:
     """A simplex mesh and its link to the triangulation it came from.
 
-    points: (S, 3) float64; vertex i < T is the dual of triangle i, then boundary
-    midpoints, then boundary corners (see :mod:`.dual_topology`).
+    points: (S, 3) float64 (float32 from float32 vertices, unrefined); vertex i < T is the dual
+    of triangle i, then boundary midpoints, then boundary corners (see :mod:`.dual_topology`).
     corner_verts, face_offsets: polygon faces (CSR); face j is the dual of vertex j.
     lead_face: (S,) int64, for triangle vertices the face the triangle starts with, else -1.
     source_vertex: (N,) input vertex of each face. dropped_vertices: loose inputs left out.
@@ -61,7 +61,8 @@ class SimplexMesh:
 class Triangulation:
     """A triangulation and its link to the simplex mesh it came from.
 
-    vertices: (N, 3) float64, vertex j is the dual of simplex face j.
+    vertices: (N, 3) float64 (float32 from float32 points, unrefined), vertex j is the dual of
+    simplex face j.
     triangles: (T, 3) int64; source_vertex: (T,) the simplex vertex of each triangle.
     dropped_vertices: loose simplex vertices left out.
     """
@@ -77,7 +78,9 @@ def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W, corner_e
                tolerance=None):
     """Triangulation -> simplex mesh (paper section 3).
 
-    vertices: (n, 3) float; triangles: (m, 3) int, counter-clockwise, manifold.
+    vertices: (n, 3) float; triangles: (m, 3) int, counter-clockwise, manifold. float32 vertices
+    (Blender's) are computed in float32, within 1e-6 of the bounding-box diagonal of the
+    float64 result (tests/core/test_float32_path.py), unless ``refine`` asks for float64.
     corner_edge: optional (3m,) edge id of every corner, when the caller has them.
     refine: 0 (the paper's single pass) or at most this many iterations of
     :func:`.refine.refine_simplex`, making :func:`to_triangles` (default options) return the
@@ -86,10 +89,12 @@ def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W, corner_e
     """
     check_method(method, w)
     F = np.asarray(triangles)
-    V = np.asarray(vertices, dtype=np.float64)
+    V = np.asarray(vertices)
     topology = DualTopology.from_triangles(F, n_vertices=V.shape[0] if V.ndim == 2 else None,
                                            corner_edge=corner_edge)
-    V = check_points(V, int(F.max()) + 1, "vertices")
+    # float32 vertices are solved in float32 (see simplex_points), except when refined: the
+    # refinement's exact Jacobian is float64 (core.refine).
+    V = check_points(V, int(F.max()) + 1, "vertices", keep_float32=not refine)
     V = V[topology.source_vertex] if topology.dropped_vertices else V
     P = simplex_points(V, topology, method, w)
     if refine:
@@ -105,7 +110,8 @@ def to_triangles(points, corner_verts, face_offsets, lead_face=None,
                  tolerance=None):
     """Simplex mesh -> triangulation (paper section 4).
 
-    points: (S, 3) float; corner_verts (k,), face_offsets (f+1,) polygon faces.
+    points: (S, 3) float (float32 computed in float32, as in :func:`to_simplex`); corner_verts (k,),
+    face_offsets (f+1,) polygon faces.
     lead_face: optional (S,) from :func:`to_simplex`, to restore each triangle's first corner.
     corner_edge: optional (k,) edge id of every corner, when the caller has them.
     refine: 0 (the paper's single pass) or at most this many Gauss-Newton iterations of
@@ -115,13 +121,16 @@ def to_triangles(points, corner_verts, face_offsets, lead_face=None,
     Raises :class:`MeshError` naming the problem and the offending elements.
     """
     check_method(method, w)
-    P = np.asarray(points, dtype=np.float64)
+    P = np.asarray(points)
+    P = P if P.dtype == np.float32 and not refine else P.astype(np.float64, copy=False)  # as in to_simplex
     if P.ndim != 2:
         raise MeshError("bad_points", f"expected (n, 3) points, got shape {P.shape}")
     topology = DualTopology.from_simplex(corner_verts, face_offsets, P.shape[0], lead_face, corner_edge)
     used = np.zeros(P.shape[0], dtype=bool)
     used[topology.face_corner_verts] = True
-    P = check_points(np.where(used[:, None], P, 0.0), P.shape[0], "points")
+    if not used.all():  # loose points may hold anything: zero them (every point used: no (S, 3) copy)
+        P = np.where(used[:, None], P, 0.0)
+    P = check_points(P, P.shape[0], "points", keep_float32=True)
     V = triangulation_points(P, topology, method, w, sharpen)
     if refine:
         V = refine_triangulation(P, topology, V0=V, iterations=refine, tolerance=tolerance, method=method, w=w,

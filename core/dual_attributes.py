@@ -75,7 +75,7 @@ from .dual_topology import DualTopology
 from .errors import MeshError, refuse_if
 from .simplex_geometry import simplex_attribute_values
 from .tangent_planes import DEFAULT_SHARPEN, DEFAULT_W
-from .topology import corner_cycles, face_offsets_of_triangles, sorted_edges
+from .topology import corner_cycles, face_offsets_of_triangles, index_array, sorted_edges
 
 TO_SIMPLEX = "to_simplex"
 TO_TRIANGLES = "to_triangles"
@@ -92,8 +92,6 @@ METRIC = "simplex_metric"
 RADIUS = "simplex_radius"
 CONVERSION_ATTRIBUTES = (LEAD_FACE, POINT_DUAL, FACE_DUAL, ROLE, ANGLE, METRIC, RADIUS)
 ROLE_TRIANGLE, ROLE_MIDPOINT, ROLE_CORNER, ROLE_LOOSE = 0, 1, 2, 3
-PREVIOUS = np.array([2, 0, 1])  # the corner before corner k of a triangle
-STEP_BACK = PREVIOUS - np.arange(3)  # corner 3t + k to the corner before it: 3t + PREVIOUS[k]
 
 STASH = "simplex:"
 LOOSE = "simplex:loose:"
@@ -116,6 +114,8 @@ class DualElements:
     loose_points (L,): the dual's loose points; loose_source (L,): the source point of each.
     real_corners (K,) bool: corners with a source of their own (False: helper corners).
     dropped_edges: source edges in no face (no dual). topology: the :class:`.DualTopology`.
+    Index arrays: int32 in the TO_SIMPLEX maps when the counts allow (:func:`element_index_type`;
+    Blender stores int32, and int64 maps held 200 MiB at 2 million triangles), else int64.
     """
 
     direction: str
@@ -176,9 +176,9 @@ def corner_edges_from(corner_verts, face_offsets, edges, n_points):
     face_of_corner, next_corner, _ = corner_cycles(face_offsets)
     a, b = corner_verts, corner_verts[next_corner]
     n = int(n_points)
-    edge_key = np.minimum(edges[:, 0], edges[:, 1]) * n + np.maximum(edges[:, 0], edges[:, 1])
+    edge_key = np.minimum(edges[:, 0], edges[:, 1], dtype=np.int64) * n + np.maximum(edges[:, 0], edges[:, 1])
     order = np.argsort(edge_key)
-    corner_key = np.minimum(a, b) * n + np.maximum(a, b)
+    corner_key = np.minimum(a, b, dtype=np.int64) * n + np.maximum(a, b)   # int64 keys whatever the input's type
     if edge_key.size == 0:
         refuse_if(np.unique(face_of_corner), "malformed", "faces whose edges are missing from the edge list", "FACE")
     sorted_key = edge_key[order]
@@ -188,25 +188,29 @@ def corner_edges_from(corner_verts, face_offsets, edges, n_points):
     return order[at]
 
 
-def edge_corner_pair(corner_edge, n_edges):
-    """(first, last) corner of every edge (n_edges,), equal for one-corner edges, -1 where none."""
+def edge_corner_pair(corner_edge, n_edges, index_type=np.int64):
+    """(first, last) corner of every edge (n_edges,), equal for one-corner edges, -1 where none.
+
+    ``index_type``: their dtype (np.int32 when the corners are fewer than 2**31)."""
     k = corner_edge.size
-    corners = np.arange(k, dtype=np.int64)
-    last = np.full(n_edges, -1, dtype=np.int64)
+    corners = np.arange(k, dtype=index_type)
+    last = np.full(n_edges, -1, dtype=index_type)
     last[corner_edge] = corners                      # the last write wins: the largest corner
-    first = np.full(n_edges, -1, dtype=np.int64)
+    first = np.full(n_edges, -1, dtype=index_type)
     first[corner_edge[::-1]] = corners[::-1]         # the smallest corner
     return first, last
 
 
 def source_edges_and_corner_edge(corner_verts, face_offsets, n_points, edges, corner_edge):
-    """The source's edges (e, 2) and corner edges (k,): given, matched, or the core's own (sorted)."""
+    """The source's edges (e, 2) and corner edges (k,): given, matched, or the core's own (sorted).
+
+    Given int32 arrays stay int32 (no copy: 23 MiB each at 2 million triangles)."""
     if edges is None:   # the core's own: as half_edges(..., with_edges=True) numbers them, at a third of the memory
         return sorted_edges(corner_verts, face_offsets, n_points)
-    edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+    edges = index_array(edges).reshape(-1, 2)
     if corner_edge is None:
         corner_edge = corner_edges_from(corner_verts, face_offsets, edges, n_points)
-    corner_edge = np.asarray(corner_edge, dtype=np.int64)
+    corner_edge = index_array(corner_edge)
     if corner_edge.shape != corner_verts.shape or (corner_edge.size and (
             corner_edge.min() < 0 or corner_edge.max() >= len(edges))):
         raise MeshError("malformed", f"expected {corner_verts.size} corner edge indices into {len(edges)} edges",
@@ -219,6 +223,13 @@ def previous_in_triangle(c):
     return c - c % 3 + (c % 3 + 2) % 3
 
 
+def element_index_type(*sizes):
+    """np.int32 when every index of the maps (counts ``sizes``, times 3 for corner arithmetic)
+    fits in it, else np.int64: int32 maps halve what a conversion holds (about 100 MiB at 2
+    million triangles, measured) and Blender takes int32 anyway."""
+    return np.int32 if 3 * max(int(n) for n in sizes) < 2 ** 31 else np.int64
+
+
 def simplex_elements(topology, n_source_points, source_edges=None, source_corner_edge=None):
     """:class:`DualElements` of triangulation -> simplex mesh.
 
@@ -227,15 +238,21 @@ def simplex_elements(topology, n_source_points, source_edges=None, source_corner
     source_edges (e, 2) and source_corner_edge (3T,): the triangulation's edges and the edge
     of every corner (Blender's ``.edge_verts`` and ``.corner_edge``); when None the core
     uses its own sorted edge list (then the source has no EDGE attributes).
+    The maps are int32 when the counts allow (:func:`element_index_type`), else int64.
+    Gathers with int32 indices use fancy indexing: ``np.take`` first widens them to int64 (a
+    (k,) copy, 46 MiB at 6 million corners), fancy indexing does not, at the same speed.
     """
     tri, caller = topology.triangles, topology.source_vertex
     T, N, S = topology.n_triangles, topology.n_vertices, topology.n_simplex_vertices
     B = topology.midpoint_vertex.size
     offsets, dual_cv = topology.face_offsets, topology.face_corner_verts
     K = dual_cv.size
-    cv_caller = np.take(caller, tri.ravel())                          # (3T,) source corner -> source vertex
+    # no loose vertices: the source numbering is the topology's (caller is arange), no (3T,) copy
+    cv_caller = tri.ravel() if not topology.dropped_vertices else np.take(caller, tri.ravel())
     source_edges, corner_edge = source_edges_and_corner_edge(
         cv_caller, face_offsets_of_triangles(T), n_source_points, source_edges, source_corner_edge)
+    E_source = len(source_edges)
+    index_type = element_index_type(K, S + n_source_points, E_source + 2 * B)
 
     loose_source = loose_of(n_source_points, caller) if topology.dropped_vertices else np.empty(0, np.int64)
     L = loose_source.size
@@ -247,21 +264,23 @@ def simplex_elements(topology, n_source_points, source_edges=None, source_corner
     t = dual_cv if closed else np.where(real, dual_cv, 0)
     known = getattr(topology, "triangle_corners", None)   # (T, 3) simplex corner of every triangle corner
     if known is not None:
-        corner_source = np.zeros(K, dtype=np.int64)
-        corner_source[np.asarray(known).ravel()] = np.arange(3 * T, dtype=np.int64)
-        # corner 3t + k (helpers: 0, t = 0) has k = corner % 3 and the corner before it 3t + PREVIOUS[k]
-        previous_source = np.take(STEP_BACK, corner_source % 3)
-        previous_source += corner_source
+        corner_source = np.zeros(K, dtype=index_type)
+        corner_source[np.asarray(known).ravel()] = np.arange(3 * T, dtype=index_type)
+        position = (corner_source % 3).astype(np.int8)   # corner 3t + k (helpers: 0, t = 0) has k = corner % 3
     else:
-        face_of_slot = np.repeat(np.arange(N, dtype=np.int64), np.diff(offsets))
-        position = (np.take(tri[:, 1], t) == face_of_slot).view(np.int8)   # j is corner 0, 1 or 2 of t
-        position += (np.take(tri[:, 2], t) == face_of_slot).view(np.int8) * np.int8(2)
-        del face_of_slot                                                 # int8 and early frees: the peak
-        corner_source = 3 * t
+        position = getattr(topology, "corner_position", None)         # j is corner 0, 1 or 2 of t
+        if position is None:  # a topology not from from_triangles: compare t's corners with j
+            face_of_slot = np.repeat(np.arange(N, dtype=index_type), np.diff(offsets))
+            position = (tri[:, 1][t] == face_of_slot).view(np.int8)
+            position += (tri[:, 2][t] == face_of_slot).view(np.int8) * np.int8(2)
+            del face_of_slot                                             # int8 and early frees: the peak
+        corner_source = t.astype(index_type)                             # a copy: t may be dual_cv itself
+        corner_source *= 3
         corner_source += position
-        previous_source = np.take(STEP_BACK, position)                   # the corner before, in its triangle
-        previous_source += corner_source
-        del position
+    # the corner before, in its triangle: 3t + PREVIOUS[k] = corner - 1, or + 2 at k = 0
+    previous_source = corner_source - index_type(1)
+    np.add(previous_source, index_type(3), out=previous_source, where=position == 0)
+    del position, t
     bv = topology.boundary_vertices
     start, end = offsets[bv], offsets[bv + 1]
     if not closed:  # face v = [corner(v), midpoint(e_out), t_1 ... t_k, midpoint(e_in)]
@@ -269,32 +288,30 @@ def simplex_elements(topology, n_source_points, source_edges=None, source_corner
         corner_source[end - 1] = corner_source[end - 2]
 
     # points: triangle i <- triangle i; midpoint <- its edge's triangle; corner <- first triangle of the fan
-    point_source = np.full(S + L, -1, dtype=np.int64)
-    point_source[:T] = np.arange(T)
+    point_source = np.full(S + L, -1, dtype=index_type)
+    point_source[:T] = np.arange(T, dtype=index_type)
     point_source[topology.midpoint_vertex] = topology.neighbours[topology.midpoint_vertex, 0]
     point_source[topology.corner_vertex] = dual_cv[start + 2]
 
     # edges: the dual of every source edge with faces, in the source's order, then the helper edges
-    E_source = len(source_edges)
-    first, last = edge_corner_pair(corner_edge, E_source)
+    first, last = edge_corner_pair(corner_edge, E_source, index_type)
     every_edge = E_source == 0 or first.min() >= 0   # no loose edges: the kept edges are all, in order
-    kept = np.arange(E_source, dtype=np.int64) if every_edge else np.flatnonzero(first >= 0)
+    kept = np.arange(E_source, dtype=index_type) if every_edge else np.flatnonzero(first >= 0).astype(index_type)
     E_kept = kept.size
     if every_edge:
         dual_of_edge = kept
     else:
-        dual_of_edge = np.full(E_source, -1, dtype=np.int64)
-        dual_of_edge[kept] = np.arange(E_kept)
+        dual_of_edge = np.full(E_source, -1, dtype=index_type)
+        dual_of_edge[kept] = np.arange(E_kept, dtype=index_type)
     a_corner, b_corner = (first, last) if every_edge else (first[kept], last[kept])
     # the boundary corner of midpoint r is 3 t_r + (position of boundary_edges[r, 0] in t_r)
     mid_triangle = topology.neighbours[topology.midpoint_vertex, 0]
     boundary_corner = 3 * mid_triangle + np.argmax(tri[mid_triangle] == topology.boundary_edges[:, :1], axis=1)
-    rank = np.full(3 * T if B else 0, -1, dtype=np.int64)
-    rank[boundary_corner] = np.arange(B)
+    rank = np.full(3 * T if B else 0, -1, dtype=index_type)
+    rank[boundary_corner] = np.arange(B, dtype=index_type)
     # (left, right): the triangle where the edge runs as stored (a -> b), then the other one
-    a_is_left = np.take(cv_caller, a_corner) == (source_edges[:, 0] if every_edge else
-                                                 np.take(source_edges[:, 0], kept))
-    edges = np.empty((E_kept + 2 * B, 2), dtype=np.int64)   # the duals of the kept edges, then the helper edges
+    a_is_left = cv_caller[a_corner] == (source_edges[:, 0] if every_edge else source_edges[kept, 0])
+    edges = np.empty((E_kept + 2 * B, 2), dtype=index_type)   # the duals of the kept edges, then the helper edges
     left, right = edges[:E_kept, 0], edges[:E_kept, 1]       # views: filled in place, no (E,) temporaries
     np.copyto(left, b_corner)
     np.copyto(left, a_corner, where=a_is_left)
@@ -310,21 +327,23 @@ def simplex_elements(topology, n_source_points, source_edges=None, source_corner
         forward = a_is_left[on_boundary]
         left[on_boundary] = np.where(forward, c // 3, midpoint)
         right[on_boundary] = np.where(forward, midpoint, c // 3)
-    corner_of_vertex = np.full(N, -1, dtype=np.int64)
+    corner_of_vertex = np.full(N, -1, dtype=index_type)
     corner_of_vertex[bv] = topology.corner_vertex
     helper_edges = edges[E_kept:]                            # in face a: corner(a) -> m; in face b: m -> corner(b)
-    midpoints = T + np.arange(B, dtype=np.int64)
+    midpoints = T + np.arange(B, dtype=index_type)
     helper_edges[0::2, 0] = corner_of_vertex[topology.boundary_edges[:, 0]]
     helper_edges[0::2, 1] = midpoints
     helper_edges[1::2, 0] = midpoints
     helper_edges[1::2, 1] = corner_of_vertex[topology.boundary_edges[:, 1]]
     del a_is_left, left, right, first, last, a_corner, b_corner
-    edge_source = np.concatenate([kept, np.repeat(corner_edge[boundary_corner], 2)])
+    edge_source = kept if not B else np.concatenate([kept, np.repeat(corner_edge[boundary_corner], 2).astype(index_type)])
 
     # the edge of simplex corner (t_s at j): the edge entering j in t_s, shared with t_(s+1)
-    entering_edge = np.take(corner_edge, previous_source)
+    entering_edge = corner_edge[previous_source]
     del previous_source
-    dual_corner_edge = entering_edge if E_kept == E_source else np.take(dual_of_edge, entering_edge)
+    dual_corner_edge = entering_edge if E_kept == E_source else dual_of_edge[entering_edge]
+    dual_corner_edge = dual_corner_edge.astype(index_type, copy=False)
+    del entering_edge
     if not closed:
         c_first, c_last = corner_source[start + 2], corner_source[end - 2]
         dual_corner_edge[start] = E_kept + 2 * rank[c_first]                    # corner(v) -> midpoint(e_out)
@@ -781,14 +800,16 @@ def convert(mesh, direction, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT
     the same ``refine`` iterations (:mod:`.refine`; 0 is the paper's single pass).
     Raises :class:`.MeshError` naming the problem and the offending elements.
     """
-    points = np.asarray(mesh.points, dtype=np.float64)
+    points = np.asarray(mesh.points)
+    if points.dtype != np.float32:  # float32 (Blender's own positions) is computed in float32, see core.dual
+        points = points.astype(np.float64, copy=False)
     slot = None
     attributes = {name: checked_attribute(name, a, mesh.domain_size(a.domain)) for name, a in mesh.attributes.items()}
     n = points.shape[0]
     if direction == TO_SIMPLEX:
         sizes = np.diff(np.asarray(mesh.face_offsets))
         refuse_if(sizes != 3, "not_triangles", "faces that are not triangles (triangulate them first)", "FACE")
-        triangles = np.asarray(mesh.corner_verts, dtype=np.int64).reshape(-1, 3)
+        triangles = index_array(mesh.corner_verts).reshape(-1, 3)   # int32 stays int32: no (k,) copy
         sm = to_simplex(points, triangles, method, w, corner_edge=corner_edge, refine=refine)
         elements = dual_elements(sm.topology, TO_SIMPLEX, n, mesh.edges, corner_edge)
         positions = (np.concatenate([sm.points, points[elements.loose_source]]) if elements.loose_source.size

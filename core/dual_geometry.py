@@ -13,7 +13,7 @@ them into the two conversions, and :mod:`.refine` inverts them.
 import numpy as np
 
 from .errors import MeshError, refuse_if
-from .geometry import chunks, cross, gather, norm, vertex_normals
+from .geometry import chunks, cross, gather, global_frame, local_frame, norm, vertex_normals
 from .tangent_planes import DEFAULT_SHARPEN, DEFAULT_W, tangent_plane_points
 
 TANGENT_PLANES = "tangent_planes"
@@ -21,12 +21,16 @@ CENTER_OF_MASS = "center_of_mass"
 METHODS = (TANGENT_PLANES, CENTER_OF_MASS)
 
 
-def check_points(points, n_expected, what):
-    """Return ``points`` as (n, 3) float64; refuses bad shapes and non-finite coordinates."""
-    P = np.asarray(points, dtype=np.float64)
+def check_points(points, n_expected, what, keep_float32=False):
+    """Return ``points`` as (n, 3) float64 (or float32 ones as they are, with ``keep_float32``);
+    refuses bad shapes and non-finite coordinates."""
+    P = np.asarray(points)
+    P = P if keep_float32 and P.dtype == np.float32 else P.astype(np.float64, copy=False)
     if P.ndim != 2 or P.shape[1] != 3 or P.shape[0] < n_expected:
         raise MeshError("bad_points", f"expected ({n_expected}, 3) {what} coordinates, got {P.shape}")
-    refuse_if(~np.isfinite(P).all(axis=1), "non_finite", f"{what} with NaN or infinite coordinates")
+    finite = np.isfinite(P)
+    if not finite.all():  # the rows only when some coordinate is bad: (n, 3) row reductions are slow
+        refuse_if(~finite.all(axis=1), "non_finite", f"{what} with NaN or infinite coordinates")
     return P
 
 
@@ -38,25 +42,37 @@ def check_method(method, w):
 
 
 def simplex_points(V, topology, method=TANGENT_PLANES, w=DEFAULT_W):
-    """Positions (S, 3) of the simplex vertices dual to triangulation vertices V (N, 3)."""
+    """Positions (S, 3) of the simplex vertices dual to triangulation vertices V (N, 3).
+
+    float32 V (Blender's positions) is computed in float32 around the mesh's center, scaled to
+    unit size (:func:`.geometry.local_frame`), and gives float32; anything else gives float64.
+    Boundary corners are exact copies of their vertices either way.
+    """
     check_method(method, w)
-    Vt = np.ascontiguousarray(V.T)
-    P = np.empty((3, topology.n_simplex_vertices))
+    V = np.asarray(V)
+    if V.dtype == np.float32:
+        origin, scale, Vt = local_frame(V)
+    else:
+        origin, Vt = None, np.ascontiguousarray(V.T)
+    P = np.empty((3, topology.n_simplex_vertices), Vt.dtype)
     P[:, topology.corner_vertex] = gather(Vt, topology.boundary_vertices)
     faces = ((topology.triangle_vertex, topology.triangles),
              (topology.midpoint_vertex, topology.boundary_edges))
     if method == CENTER_OF_MASS:
         for target, face in faces:
             P[:, target] = gather(Vt, face.T).mean(axis=1)
-        return P.T
-    normals, area = vertex_normals(Vt, topology.triangles, Vt.shape[1])
-    for target, face in faces:
-        if face.size:  # plane weights: the corners' incident areas (eq. 22)
-            corners = np.ascontiguousarray(face.T)
-            if target[-1] - target[0] == target.size - 1:  # ascending ids in one run: solve in place
-                tangent_plane_points(Vt, normals, area, corners, w, out=P[:, target[0]:target[-1] + 1])
-            else:
-                P[:, target] = tangent_plane_points(Vt, normals, area, corners, w)
+    else:
+        normals, area = vertex_normals(Vt, topology.triangles, Vt.shape[1])
+        for target, face in faces:
+            if face.size:  # plane weights: the corners' incident areas (eq. 22)
+                corners = np.ascontiguousarray(face.T)
+                if target[-1] - target[0] == target.size - 1:  # ascending ids in one run: solve in place
+                    tangent_plane_points(Vt, normals, area, corners, w, out=P[:, target[0]:target[-1] + 1])
+                else:
+                    P[:, target] = tangent_plane_points(Vt, normals, area, corners, w)
+    if origin is not None:
+        global_frame(P, origin, scale)
+        P[:, topology.corner_vertex] = V[topology.boundary_vertices].T  # exact, not (v - o) + o
     return P.T
 
 
@@ -70,16 +86,17 @@ def simplex_normals_and_radii(Pt, topology):
     rows = np.flatnonzero(topology.neighbours[:, 0] >= 0)
     ring = np.ascontiguousarray(topology.neighbours[rows].T)            # (3, s)
     normals = np.zeros_like(Pt)
-    radii = np.zeros(Pt.shape[1])
+    radii = np.zeros(Pt.shape[1], Pt.dtype)
     every = rows.size == Pt.shape[1]  # then blocks are slices, much cheaper to scatter into
     for block in chunks(rows.size):
         target = block if every else rows[block]
         p = np.take(Pt, ring[:, block], axis=1)                         # (3, 3 neighbours, b)
         a, b, c = p[:, 0], p[:, 1], p[:, 2]
-        face_cross = cross(b - a, c - a)
+        edge_ab, edge_ac = b - a, c - a                                 # once: also the lengths' (|a - c| = |c - a|)
+        face_cross = cross(edge_ab, edge_ac)
         double_area = norm(face_cross)
         normals[:, target] = face_cross / np.where(double_area > 0, double_area, np.inf)
-        ab, bc, ca = norm(b - a), norm(c - b), norm(a - c)
+        ab, bc, ca = norm(edge_ab), norm(c - b), norm(edge_ac)
         with np.errstate(divide="ignore", invalid="ignore"):
             circle = ab * bc * ca / (2.0 * double_area)                # circumradius
         radii[target] = np.minimum(np.where(double_area > 0, circle, np.inf), np.maximum(np.maximum(ab, bc), ca))
@@ -97,7 +114,7 @@ def face_groups(topology, faces):
 
 def face_centroids(Pt, topology, groups=None):
     """(3, N) the centroid of every simplex face's vertices Pt (3, S); groups: face_groups of all faces."""
-    centroid = np.empty((3, topology.n_vertices))
+    centroid = np.empty((3, topology.n_vertices), Pt.dtype)
     for faces, corners in groups or face_groups(topology, np.arange(topology.n_vertices)):
         for block in chunks(faces.size):
             centroid[:, faces[block]] = np.take(Pt, corners[:, block], axis=1).mean(axis=1)
@@ -110,7 +127,7 @@ def triangle_sums(values, topology):
     total = gather(values, corners[0]) + gather(values, corners[1]) + gather(values, corners[2])
     if topology.n_triangles == topology.n_simplex_vertices:  # no helpers: simplex vertex i is triangle i
         return total
-    sums = np.zeros((3, topology.n_simplex_vertices))
+    sums = np.zeros((3, topology.n_simplex_vertices), total.dtype)
     sums[:, topology.triangle_vertex] = total
     return sums
 
@@ -123,7 +140,7 @@ def neighbour_means(values, sums, faces, corners):
     triangles, so the neighbours' mean is (sum over j's triangles of their sums - L x_j) / 2L:
     half the mean triangle sum less half x_j, with no edge list.
     """
-    mean_sum = np.empty((3, faces.size))
+    mean_sum = np.empty((3, faces.size), sums.dtype)
     for block in chunks(faces.size):
         mean_sum[:, block] = np.take(sums, corners[:, block], axis=1).mean(axis=1)
     return 0.5 * (mean_sum - gather(values, faces))
@@ -134,21 +151,30 @@ def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpe
 
     ``sharpen`` (tangent planes only) undoes the cycle's tangential smoothing, see
     :func:`.tangent_planes.tangential_sharpening`; 0 gives the paper's method.
+    Precision as :func:`simplex_points`: float32 P is computed in float32 around its center,
+    scaled to unit size, and gives float32; boundary vertices are exact copies of their corners.
     """
     check_method(method, w)
-    Pt = np.ascontiguousarray(P.T)
+    P = np.asarray(P)
+    if P.dtype == np.float32:
+        origin, scale, Pt = local_frame(P)
+    else:
+        origin, Pt = None, np.ascontiguousarray(P.T)
     interior = topology.interior_vertices
     groups = face_groups(topology, interior)
     every_face = groups if interior.size == topology.n_vertices else None
     centroid = face_centroids(Pt, topology, every_face) if method == CENTER_OF_MASS or sharpen else None
-    V = centroid if method == CENTER_OF_MASS else np.empty((3, topology.n_vertices))
+    V = centroid if method == CENTER_OF_MASS else np.empty((3, topology.n_vertices), Pt.dtype)
     V[:, topology.boundary_vertices] = gather(Pt, topology.corner_vertex)  # borders stay where they are
-    if method == CENTER_OF_MASS:
-        return V.T
-    normals, radii = simplex_normals_and_radii(Pt, topology)
-    weights = radii ** 2                                                            # eq. 23
-    sums = triangle_sums(centroid, topology) if sharpen else None
-    for faces, corners in groups:
-        means = neighbour_means(centroid, sums, faces, corners) if sharpen else None
-        V[:, faces] = tangent_plane_points(Pt, normals, weights, corners, w, neighbour_means=means, sharpen=sharpen)
+    if method != CENTER_OF_MASS:
+        normals, radii = simplex_normals_and_radii(Pt, topology)
+        weights = radii ** 2                                                            # eq. 23
+        sums = triangle_sums(centroid, topology) if sharpen else None
+        for faces, corners in groups:
+            means = neighbour_means(centroid, sums, faces, corners) if sharpen else None
+            V[:, faces] = tangent_plane_points(Pt, normals, weights, corners, w, neighbour_means=means,
+                                               sharpen=sharpen)
+    if origin is not None:
+        global_frame(V, origin, scale)
+        V[:, topology.boundary_vertices] = P[topology.corner_vertex].T  # exact, not (p - o) + o
     return V.T

@@ -32,7 +32,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import MeshError, refuse_if
-from .topology import check_polygons, face_offsets_of_triangles, half_edges, vertex_rings
+from .topology import (
+    check_polygons,
+    corner_step,
+    face_offsets_of_triangles,
+    half_edges,
+    next_in_faces,
+    vertex_rings,
+)
 
 ROTATIONS = np.array([[0, 1, 2], [1, 2, 0], [2, 0, 1]])  # row k: the corners of a triangle starting at k
 
@@ -41,7 +48,13 @@ ROTATIONS = np.array([[0, 1, 2], [1, 2, 0], [2, 0, 1]])  # row k: the corners of
 class DualTopology:
     """Both meshes of a dual pair (T triangles, N triangulation vertices, S simplex vertices).
 
-    triangles: (T, 3) int64, counter-clockwise, into the N triangulation vertices.
+    Index arrays are int64, except (to save memory at the conversions' peak; numpy indexes with
+    either): :meth:`from_triangles` keeps int32 triangles as given (no copy) and writes the
+    simplex point ids ``face_corner_verts`` and ``neighbours`` in int32 (below 2**31 / 3 points);
+    :meth:`from_simplex` keeps int32 ``face_corner_verts`` as given. Arithmetic on them that can
+    pass 2**31 must widen first.
+
+    triangles: (T, 3), counter-clockwise, into the N triangulation vertices.
     face_corner_verts, face_offsets: the N simplex faces (CSR, counter-clockwise).
     triangle_vertex: (T,) simplex vertex of each triangle.
     boundary_edges: (B, 2) directed as in their triangle; midpoint_vertex: (B,) simplex ids.
@@ -57,6 +70,9 @@ class DualTopology:
         the way and keeps it (the maps of :mod:`.dual_attributes` then skip 26 ms of 327,680
         triangles); :meth:`from_triangles` does not: there it would save 4 ms for 30 MiB more
         at the peak of ``to_simplex`` on 1.3 million triangles (measured), and None derives it.
+    corner_position: (K,) int8 or None, for every simplex corner (face j, point i) at a triangle
+        point which corner of triangle i vertex j is (0, 1, 2; helper corners 0). Kept by
+        :meth:`from_triangles` (K bytes), None from :meth:`from_simplex` (then derived if needed).
     """
 
     triangles: np.ndarray
@@ -72,6 +88,7 @@ class DualTopology:
     source_vertex: np.ndarray
     dropped_vertices: int
     triangle_corners: np.ndarray = None
+    corner_position: np.ndarray = None
 
     @property
     def n_triangles(self):
@@ -110,7 +127,7 @@ class DualTopology:
         m = F.shape[0]
         n = int(F.max()) + 1 if n_vertices is None else int(n_vertices)
         offsets = face_offsets_of_triangles(m)
-        corner_verts, _ = check_polygons(F.ravel(), offsets, n)
+        corner_verts, _ = check_polygons(F.ravel(), offsets, n, widen=False)   # int32 stays int32
         he = half_edges(corner_verts, offsets, n, corner_edge=corner_edge)
         rings = vertex_rings(corner_verts, he, n)
 
@@ -125,17 +142,29 @@ class DualTopology:
             valence, is_boundary = rings.valence[used], rings.is_boundary[used]
             ring_offsets = np.concatenate([[0], np.cumsum(valence)])
 
-        boundary_corners = np.flatnonzero(he.twin < 0)
-        B = boundary_corners.size
         boundary_vertices = np.flatnonzero(is_boundary)
         C = boundary_vertices.size
-        closed = B == 0  # a manifold has as many boundary edges as boundary vertices
+        # a manifold has as many boundary edges as boundary vertices: none without a boundary vertex
+        # (no pass over the (3m,) twins then)
+        boundary_corners = np.flatnonzero(he.twin < 0) if C else np.zeros(0, dtype=np.int64)
+        B = boundary_corners.size
+        closed = B == 0
         midpoint_vertex = m + np.arange(B, dtype=np.int64)
         corner_vertex = m + B + np.arange(C, dtype=np.int64)
         S = m + B + C
+        # Simplex point ids (faces, neighbours) in int32 below 2**31 / 3 points (so 3 x an id fits too):
+        # 46 MiB less held through the conversion at 2 million triangles (its peak, measured in
+        # benchmarks/large_file.py).
+        point_type = np.int32 if 3 * S < 2 ** 31 else np.int64
+        # ring holds triangle corners 3t + k: the face lists t, corner_position keeps k (int8, k bytes),
+        # which the TO_SIMPLEX element maps need (two (K,) gathers and compares there: 7.5 ms at
+        # 327,680 triangles, against 1 ms here).
         if closed:  # every face is just its ring of triangles, every neighbour a triangle
-            face_offsets, faces = ring_offsets, ring // 3
-            neighbours = (he.twin // 3).reshape(m, 3)
+            face_offsets = ring_offsets
+            faces = np.floor_divide(ring, 3, out=np.empty(ring.size, point_type), casting="unsafe")
+            corner_position = np.subtract(ring, faces * point_type(3), out=np.empty(ring.size, np.int8),
+                                          casting="unsafe")
+            neighbours = np.floor_divide(he.twin, 3, out=np.empty(3 * m, point_type), casting="unsafe").reshape(m, 3)
             boundary_edges = np.empty((0, 2), dtype=np.int64)
         else:  # a boundary ring is framed by its corner and two midpoints
             midpoint_of_corner = np.full(3 * m, -1, dtype=np.int64)
@@ -143,24 +172,28 @@ class DualTopology:
             corner_of_vertex = np.full(N, -1, dtype=np.int64)
             corner_of_vertex[boundary_vertices] = corner_vertex
             face_offsets = np.concatenate([[0], np.cumsum(valence + 3 * is_boundary)])
-            faces = np.empty(face_offsets[-1], dtype=np.int64)
+            faces = np.empty(face_offsets[-1], dtype=point_type)
             vertex_of_slot = np.repeat(np.arange(N, dtype=np.int64), valence)
             slot_in_ring = np.arange(ring.size, dtype=np.int64) - ring_offsets[vertex_of_slot]
             shift = np.where(is_boundary, 2, 0)
-            faces[face_offsets[vertex_of_slot] + shift[vertex_of_slot] + slot_in_ring] = ring // 3
+            slots = face_offsets[vertex_of_slot] + shift[vertex_of_slot] + slot_in_ring
+            faces[slots] = ring // 3
+            corner_position = np.zeros(faces.size, dtype=np.int8)     # helper corners: 0
+            corner_position[slots] = ring % 3
             bstart = face_offsets[boundary_vertices]
             first_corner = ring[ring_offsets[boundary_vertices]]
             last_corner = ring[ring_offsets[boundary_vertices + 1] - 1]
             faces[bstart] = corner_vertex
             faces[bstart + 1] = midpoint_of_corner[first_corner]
-            faces[face_offsets[boundary_vertices + 1] - 1] = midpoint_of_corner[he.prev_corner[last_corner]]
+            faces[face_offsets[boundary_vertices + 1] - 1] = midpoint_of_corner[corner_step(last_corner, offsets, he, -1)]
 
-            neighbours = np.full((S, 3), -1, dtype=np.int64)
+            neighbours = np.full((S, 3), -1, dtype=point_type)
             neighbours[:m] = np.where(he.twin >= 0, he.twin // 3, midpoint_of_corner).reshape(m, 3)
             neighbours[m:m + B, 0] = boundary_corners // 3
             neighbours[m:m + B, 1] = corner_of_vertex[cv[boundary_corners]]
-            neighbours[m:m + B, 2] = corner_of_vertex[cv[he.next_corner[boundary_corners]]]
-            boundary_edges = np.stack([cv[boundary_corners], cv[he.next_corner[boundary_corners]]], 1)
+            after_boundary = corner_step(boundary_corners, offsets, he)   # the next corner in its triangle
+            neighbours[m:m + B, 2] = corner_of_vertex[cv[after_boundary]]
+            boundary_edges = np.stack([cv[boundary_corners], cv[after_boundary]], 1).astype(np.int64)
 
         return cls(
             triangles=cv.reshape(m, 3),
@@ -175,6 +208,7 @@ class DualTopology:
             n_simplex_vertices=S,
             source_vertex=source_vertex,
             dropped_vertices=int(n - N),
+            corner_position=corner_position,
         )
 
     @classmethod
@@ -188,7 +222,7 @@ class DualTopology:
         Refuses with :class:`MeshError`: everything :meth:`from_triangles` refuses, plus
         ``not_3_connected`` and ``bad_boundary``.
         """
-        cv, offsets = check_polygons(corner_verts, face_offsets, int(n_points))
+        cv, offsets = check_polygons(corner_verts, face_offsets, int(n_points), widen=False)   # int32 stays int32
         S = int(n_points)
         N = offsets.size - 1
         if N == 0:
@@ -222,25 +256,32 @@ class DualTopology:
             raise MeshError("empty", "the simplex mesh has no vertex with 3 faces", (), "VERT")
         closed = T == S  # every vertex a triangle's: rings are 3 corners each, in vertex order
         tri_corners = rings.ring.reshape(S, 3) if closed else ring_of(triangle_vertex, 3)  # (T, 3) ccw
-        # Column by column (elementwise on (T,) rows: 2-3x faster than argmin / 2-D fancy indexing).
-        corner_columns = [tri_corners[:, k] for k in range(3)]
-        face_columns = [np.take(he.face_of_corner, c) for c in corner_columns]
-        f0, f1, f2 = face_columns
+        ring_faces = np.take(he.face_of_corner, tri_corners)   # (T, 3): the faces around each point, ccw
+        f0, f1, f2 = ring_faces[:, 0], ring_faces[:, 1], ring_faces[:, 2]
         lead = np.where(f2 < np.minimum(f0, f1), 2, (f1 < f0).astype(np.int64))  # the smallest face (all distinct)
         if lead_face is not None:
             wanted = np.asarray(lead_face, dtype=np.int64).ravel()
             if wanted.size == S:
                 wanted = wanted[triangle_vertex]
                 lead = np.where(f0 == wanted, 0, np.where(f1 == wanted, 1, np.where(f2 == wanted, 2, lead)))
-        starts = [lead == k for k in range(3)]
-        tri_corners = np.empty((T, 3), dtype=np.int64)
-        triangles = np.empty((T, 3), dtype=np.int64)
-        for j in range(3):  # column j of a row starting at corner k is old column (k + j) % 3
-            for out, columns in ((tri_corners, corner_columns), (triangles, face_columns)):
-                out[:, j] = np.where(starts[0], columns[j], np.where(starts[1], columns[(j + 1) % 3],
-                                                                     columns[(j + 2) % 3]))
+        # Each row rotated to start at its lead: column j is old column (lead + j) % 3 (ROTATIONS[lead]),
+        # gathered through one flat (T, 3) index, row-local so cache-friendly: 4x faster than the six
+        # nested np.where passes it replaces (4 ms instead of 18 at 327,680 triangles, measured).
+        rotation = np.take(ROTATIONS, lead, axis=0)
+        rotation += np.arange(0, 3 * T, 3)[:, None]
+        tri_corners = np.take(tri_corners, rotation)
+        triangles = np.take(ring_faces, rotation)
+        del rotation, ring_faces, f0, f1, f2
 
-        across = np.take(cv, np.take(he.prev_corner, tri_corners))
+        # The point across edge k of triangle i: the vertex before p_i in face triangles[i, k]. The
+        # half-edge entering corner c_k is the twin of the one leaving c_(k+1) (c_(k+1) follows c_k
+        # around p_i), so that vertex is the one after c_(k+1) in its face: one random gather of
+        # cv[next_corner] (built in corner order) instead of two through prev_corner.
+        following = np.take(next_in_faces(cv, offsets, he), tri_corners)
+        across = np.empty_like(following)
+        across[:, :2] = following[:, 1:]
+        across[:, 2] = following[:, 0]
+        del following
         if closed:
             neighbours = across
         else:

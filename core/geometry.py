@@ -6,11 +6,52 @@
 
 Hot paths store vectors *components first*: (3, ...) arrays, so that every operation
 is a contiguous elementwise one (2-4x faster in numpy than (..., 3) rows).
+
+Precision follows the positions given, as numpy's own arithmetic does: float32 positions
+(what Blender holds) are computed in float32, anything else in float64
+(:func:`working_dtype`). At 327,680 triangles the point functions are bound by their
+random gathers and elementwise passes, and float32 halves the bytes of both.
 """
 
 import numpy as np
 
 CHUNK = 16384  # elements per block: keeps a block's (CHUNK,) float64 rows in cache
+
+
+def working_dtype(array):
+    """float32 for a float32 array, float64 for anything else (float64, integers, lists)."""
+    return np.dtype(np.float32) if np.asarray(array).dtype == np.float32 else np.dtype(np.float64)
+
+
+def local_frame(points):
+    """(origin (3,), scale, (3, n) local positions) of (n, 3) float32 ``points``: local = (points - origin) * scale.
+
+    origin: the bounding box's center; scale: the power of two bringing its largest extent
+    to [1, 2). Float32 arithmetic on coordinates errs by ulp(|x|): a mesh far from the world
+    origin would lose precision relative to its own size. Relative to its center each
+    coordinate is one correctly rounded subtraction away, at most ulp(diagonal) / 2, so the
+    float32 computations err by a few 1e-8 of the diagonal wherever the mesh sits. The
+    scaling is exact (a power of two) and keeps squared areas clear of float32's underflow
+    and overflow (a mesh 1e-12 across lost its normals, one 1e12 across overflowed to NaN).
+    The result is components first; the extremes are taken along its contiguous rows (on the
+    (n, 3) rows ``min(axis=0)`` is a strided reduction, 10x slower: 17 ms at 327,680 points).
+    Undo with :func:`global_frame`.
+    """
+    local = np.array(points.T, order="C")           # a copy always: it is modified in place below
+    low, high = local.min(axis=1).astype(np.float64), local.max(axis=1).astype(np.float64)
+    origin = (0.5 * (low + high)).astype(points.dtype)
+    extent = float((high - low).max()) if local.size else 0.0
+    scale = 2.0 ** np.clip(-np.floor(np.log2(extent)), -120, 120) if extent > 0 else 1.0   # float32-representable
+    local -= origin[:, None]
+    local *= local.dtype.type(scale)
+    return origin, scale, local
+
+
+def global_frame(local, origin, scale):
+    """Positions (3, f) of :func:`local_frame`'s local ones, in place: local / scale + origin."""
+    local *= local.dtype.type(1.0 / scale)             # exact: a power of two
+    local += origin[:, None]
+    return local
 
 
 def chunks(n):
@@ -57,11 +98,16 @@ def vertex_normals(Vt, F, n_vertices):
 
     Vt: (3, n) vertex positions; F: (m, 3) triangles.
     Returns (normals (3, n) unit or zero, incident_area (n,)): zero-area triangles add nothing.
+    In the precision of Vt (:func:`working_dtype`): the per-corner terms in it, the sums per
+    vertex in float64 either way (``np.bincount``), the results rounded back to it.
     """
-    corners = np.ascontiguousarray(F.T)                   # (3 corners, m)
+    dtype = working_dtype(Vt)
+    corners = np.ascontiguousarray(F.T, dtype=np.intp)   # (3 corners, m); intp: bincount would copy int32 4 times
     m = corners.shape[1]
-    weighted = np.empty((3, 3, m))                         # (component, corner, triangle): normal * angle
-    double_area = np.empty(m)
+    # In Vt's precision: bincount widens float32 weights exactly, and writing float32 products into
+    # a float64 buffer is a casting pass (0.93x the time this way at 327,680 triangles, bit-identical).
+    weighted = np.empty((3, 3, m), dtype)                  # (component, corner, triangle): normal * angle
+    double_area = np.empty(m, dtype)
     for block in chunks(m):                                # per-triangle work in cache-sized blocks
         p0, p1, p2 = np.take(Vt, corners[:, block], axis=1).transpose(1, 0, 2)
         e0, e1, e2 = p1 - p0, p2 - p1, p0 - p2             # the edge leaving each corner
@@ -81,4 +127,6 @@ def vertex_normals(Vt, F, n_vertices):
     areas = weighted[0].reshape(3, m)
     areas[:] = double_area
     incident_area = np.bincount(flat, weights=areas.ravel(), minlength=n_vertices)
-    return normalize(normals), 0.5 * incident_area
+    if dtype == np.float64:
+        return normalize(normals), 0.5 * incident_area
+    return normalize(normals).astype(dtype), (0.5 * incident_area).astype(dtype)

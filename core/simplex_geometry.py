@@ -79,9 +79,10 @@ def simplex_attribute_values(points, neighbours, n_rows=None):
     points (S, 3), neighbours (S, 3) as there; P = ``n_rows`` (default S) rows, rows past S
     and rows without 3 neighbours are 0 (as ``np.nan_to_num`` of the NaN rows would give).
     Values are those of :func:`simplex_geometry` to float64 rounding (see
-    :func:`vertex_simplex_attributes`), rounded once to float32 (Blender stores these
-    attributes as float32). Written straight from each block into the three outputs instead
-    of seven NaN-filled float64 arrays padded and cast afterwards.
+    :func:`vertex_simplex_attributes`; float32 points are computed in float64 too), rounded
+    once to float32 (Blender stores these attributes as float32). Written straight from each
+    block into the three outputs instead of seven NaN-filled float64 arrays padded and cast
+    afterwards.
     """
     S = points.shape[0]
     P = S if n_rows is None else int(n_rows)
@@ -93,10 +94,15 @@ def simplex_attribute_values(points, neighbours, n_rows=None):
     every = rows.size == S
     # every row: a view, no (3, S) copy (2 x 46 MiB at 2 million points, the conversion's peak)
     ring = neighbours.T if every else np.ascontiguousarray(neighbours[rows].T)   # (3, s)
+    # float32 points (the operators' path) are gathered as float32 and computed in float64 block
+    # by block: exactly the float64 values of the stored positions. In float32 this took 0.55x
+    # the time, but the Gram matrix cancels at thin neighbour triangles (on a noisy icosphere the
+    # angle erred by 1.6e-2 rad, the metric by 1e-3) and even regular rows lost ~10 float32 steps.
+    wide = np.float64
     for block in chunks(rows.size):
         target = block if every else rows[block]
         angle[target], radius[target], metric[target] = vertex_simplex_attributes(
-            Pt[:, target], np.take(Pt, ring[:, block], axis=1))
+            Pt[:, target].astype(wide, copy=False), np.take(Pt, ring[:, block], axis=1).astype(wide, copy=False))
     # np.nan_to_num in float64 then float32 is NaN -> 0 (an infinity stays one, the largest
     # float64 overflowing float32): one pass over the outputs instead of three per block.
     for values in (angle, metric, radius):

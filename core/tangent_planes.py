@@ -39,7 +39,7 @@ import operator
 
 import numpy as np
 
-from .geometry import chunks, normalize
+from .geometry import chunks, normalize, working_dtype
 
 DEFAULT_W = 1.0 / 6.0
 DEFAULT_SHARPEN = 2.0 / 3.0
@@ -59,10 +59,12 @@ def tangent_plane_points(positions, normals, weights, corners, w=DEFAULT_W,
     :func:`tangential_sharpening` (factor ``sharpen``), the face normal being the
     alpha-weighted mean of its corner normals.
     Corners are gathered block by block, so no (3, L, f) array is ever built; the result
-    goes into ``out`` (3, f) when given.
+    goes into ``out`` (3, f) when given, else into a new array of the precision of
+    ``positions`` (float32 or float64, :func:`.geometry.working_dtype`; give normals and
+    weights in it too, or numpy widens each block).
     """
     f = corners.shape[1]
-    out = np.empty((3, f)) if out is None else out
+    out = np.empty((3, f), working_dtype(positions)) if out is None else out
     for block in chunks(f):
         idx = corners[:, block]
         points, corner_normals = np.take(positions, idx, axis=1), np.take(normals, idx, axis=1)
@@ -81,7 +83,10 @@ def solve_faces(points, normals, alpha, w, kappa_range, neighbour_means=None, sh
     neighbour_means: optional (3, f); with it the point term's center moves from the
         centroid by :func:`tangential_sharpening` (factor ``sharpen``, face normal the
         alpha-weighted mean of the corner normals); the bound on |q - c| grows by that.
-    Returns (3, f) float64, always finite, written into ``out`` when given.
+    Returns (3, f) in the precision of the inputs (float32 only if all are), always finite,
+    written into ``out`` when given. The system is well conditioned in any precision: its
+    eigenvalues lie in [kappa, 1 + kappa] with kappa >= KAPPA_MIN, so float32 solves err
+    by a few float32 roundings of |q - c| and of the centroid.
 
     Written as a few hundred operations on contiguous (f,) rows (loops run over the 3
     components and L corners only): numpy is memory-bound here, and this touches each
@@ -89,8 +94,18 @@ def solve_faces(points, normals, alpha, w, kappa_range, neighbour_means=None, sh
     """
     L = points.shape[1]
     dims, corners = range(3), range(L)
-    c = [total(points[k, i] for i in corners) * (1.0 / L) for k in dims]
-    d = [[points[k, i] - c[k] for i in corners] for k in dims]                  # p_i - c
+    if points.dtype == np.float32:
+        # Relative to the first corner: differences of a face's nearby float32 coordinates are
+        # exact (Sterbenz), so p_i - c errs by ulp(edge), not ulp(|p|). The sagittas (p_i - c) . n_i
+        # cancel in eq. 19's kappa; with the plain centroid a noisy face's float32 kappa erred by
+        # 1e-3 and its point by 1e-6 of the diagonal (tests/core/test_float32_path.py).
+        offset = [[points[k, i] - points[k, 0] for i in corners[1:]] for k in dims]   # p_i - p_0, i > 0
+        mean_offset = [total(offset[k]) * (1.0 / L) for k in dims]
+        c = [points[k, 0] + mean_offset[k] for k in dims]
+        d = [[-mean_offset[k]] + [o - mean_offset[k] for o in offset[k]] for k in dims]   # p_i - c
+    else:
+        c = [total(points[k, i] for i in corners) * (1.0 / L) for k in dims]
+        d = [[points[k, i] - c[k] for i in corners] for k in dims]              # p_i - c
     n = normals
     o = [d[0][i] * n[0, i] + d[1][i] * n[1, i] + d[2][i] * n[2, i] for i in corners]
     wL = w * 3.0 / L
@@ -114,7 +129,7 @@ def solve_faces(points, normals, alpha, w, kappa_range, neighbour_means=None, sh
     M[3] += kappa
     M[5] += kappa
     x = solve_spd3(M, g)
-    out = np.empty((3, c[0].size)) if out is None else out
+    out = np.empty((3, c[0].size), c[0].dtype) if out is None else out
     for k in dims:
         np.add(c[k], x[k], out=out[k])
     return out

@@ -21,24 +21,98 @@ import numpy as np
 from .errors import MeshError, refuse_edges, refuse_if
 
 
-@dataclass(frozen=True)
 class HalfEdges:
     """Corner/half-edge adjacency of a polygon mesh (k corners, e edges).
 
-    face_of_corner, next_corner, prev_corner: (k,) int64, within the corner's face.
+    face_of_corner, next_corner, prev_corner: (k,) int64, within the corner's face. Built on
+    first use (then kept): for triangles they are arithmetic (corner 3t + j is followed by
+    3t + (j + 1) % 3), and the core's own passes use :attr:`all_triangles` and
+    :func:`next_in_faces` instead; materialising the three costs 138 MiB at 6 million
+    corners (measured at the peak of a 2-million-triangle conversion).
     twin: (k,) int64, the opposite half-edge's corner, -1 on the boundary.
     With ``with_edges``: edges (e, 2) int64 with ``edges[:,0] < edges[:,1]``,
     edge_of_corner (k,) into it and edge_face_count (e,) (1 boundary, 2 interior,
     >2 non-manifold); otherwise these three are None.
     """
 
-    face_of_corner: np.ndarray
-    next_corner: np.ndarray
-    prev_corner: np.ndarray
-    twin: np.ndarray
-    edge_of_corner: np.ndarray = None
-    edges: np.ndarray = None
-    edge_face_count: np.ndarray = None
+    def __init__(self, face_offsets, twin, edge_of_corner=None, edges=None, edge_face_count=None, cycles=None):
+        self.face_offsets = face_offsets
+        self.twin = twin
+        self.edge_of_corner = edge_of_corner
+        self.edges = edges
+        self.edge_face_count = edge_face_count
+        self._cycles = cycles   # (face_of_corner, next_corner, prev_corner) once built
+
+    @property
+    def all_triangles(self):
+        """Whether every face has 3 corners (then the cycles are arithmetic)."""
+        return is_all_triangles(self.face_offsets, self.twin.size)
+
+    def _corner_cycles(self):
+        if self._cycles is None:
+            self._cycles = corner_cycles(self.face_offsets)
+        return self._cycles
+
+    @property
+    def face_of_corner(self):
+        return self._corner_cycles()[0]
+
+    @property
+    def next_corner(self):
+        return self._corner_cycles()[1]
+
+    @property
+    def prev_corner(self):
+        return self._corner_cycles()[2]
+
+
+def is_all_triangles(face_offsets, n_corners):
+    """Whether validated faces (every one of at least 3 corners) are all triangles: then and only
+    then there are a third as many faces as corners (no pass over the offsets)."""
+    return 3 * (len(face_offsets) - 1) == int(n_corners)
+
+
+def index_array(values):
+    """``values`` as a flat integer index array: int32 and int64 arrays as they are (no copy; the
+    Blender readers give int32, and widening them costs 23 MiB per 6 million corners), anything
+    else as int64. Arithmetic that can exceed 2**31 (sort keys, sums of corners) widens itself."""
+    values = np.asarray(values)
+    if values.dtype not in (np.int32, np.int64):
+        values = values.astype(np.int64)
+    return values.ravel()
+
+
+def next_in_faces(values, face_offsets, he=None, step=1):
+    """(k,) ``values[next_corner]`` (step 1) or ``values[prev_corner]`` (step -1) for (k,) corner values.
+
+    Triangles: the values shifted by one corner (a contiguous copy), then the third of them that
+    wrap within their triangle fixed (a strided copy): no (k,) index array built (48 MiB at 6
+    million corners), and 1.7x faster than three column copies of the (m, 3) view (measured).
+    Other faces gather through the cycles of ``he`` (built once) or of ``face_offsets``.
+    """
+    values = np.asarray(values)
+    k = values.size
+    if is_all_triangles(face_offsets, k):
+        flat = values.ravel()
+        out = np.empty_like(flat)
+        if step == 1:
+            out[:-1] = flat[1:]
+            out[2::3] = flat[0::3]        # corner 3t + 2 is followed by 3t
+        else:
+            out[1:] = flat[:-1]
+            out[0::3] = flat[2::3]        # corner 3t is preceded by 3t + 2
+        return out
+    cycles = he._corner_cycles() if he is not None else corner_cycles(face_offsets)
+    return np.take(values, cycles[1] if step == 1 else cycles[2])
+
+
+def corner_step(corners, face_offsets, he=None, step=1):
+    """The next (step 1) or previous (step -1) corner in its face of each of ``corners`` (any shape)."""
+    corners = np.asarray(corners)
+    if he.all_triangles if he is not None else is_all_triangles(face_offsets, face_offsets[-1]):
+        return corners - corners % 3 + (corners % 3 + (1 if step == 1 else 2)) % 3
+    cycles = he._corner_cycles() if he is not None else corner_cycles(face_offsets)
+    return np.take(cycles[1] if step == 1 else cycles[2], corners)
 
 
 def face_offsets_of_triangles(n_triangles):
@@ -46,14 +120,18 @@ def face_offsets_of_triangles(n_triangles):
     return np.arange(0, 3 * n_triangles + 1, 3, dtype=np.int64)
 
 
-def check_polygons(corner_verts, face_offsets, n_vertices):
-    """Validate raw polygon arrays; return them as int64.
+def check_polygons(corner_verts, face_offsets, n_vertices, *, widen=True):
+    """Validate raw polygon arrays; return them as int64 (``widen=False``: int32 arrays stay int32,
+    see :func:`index_array`; the core's own passes take either).
 
     Refuses (MeshError): malformed offsets, out-of-range indices, faces with fewer than
     3 corners, faces that use a vertex twice.
     """
-    corner_verts = np.asarray(corner_verts, dtype=np.int64).ravel()
-    face_offsets = np.asarray(face_offsets, dtype=np.int64).ravel()
+    if widen:
+        corner_verts = np.asarray(corner_verts, dtype=np.int64).ravel()
+        face_offsets = np.asarray(face_offsets, dtype=np.int64).ravel()
+    else:
+        corner_verts, face_offsets = index_array(corner_verts), index_array(face_offsets)
     if face_offsets.size == 0 or face_offsets[0] != 0 or face_offsets[-1] != corner_verts.size:
         raise MeshError("malformed", "face offsets do not cover the corner array", (), "FACE")
     sizes = np.diff(face_offsets)
@@ -63,18 +141,21 @@ def check_polygons(corner_verts, face_offsets, n_vertices):
         faces = np.searchsorted(face_offsets, bad, side="right") - 1
         refuse_if(np.unique(faces), "bad_indices", "faces with vertex indices out of range", "FACE")
     repeated = []
-    for L in np.unique(sizes):  # compare every pair of corners, one face size at a time
-        faces = np.flatnonzero(sizes == L)
-        if faces.size == sizes.size:  # one face size: columns of a view, nothing gathered
+    # Every face has at least 3 corners now, so a third as many faces as corners means triangles
+    # only: no sort of the sizes (np.unique) and no face list (2-3 ms at 327,680 triangles).
+    triangles_only = is_all_triangles(face_offsets, corner_verts.size)
+    for L in [3] if triangles_only else np.unique(sizes):  # compare every pair of corners, one face size at a time
+        faces = None if triangles_only else np.flatnonzero(sizes == L)
+        if faces is None or faces.size == sizes.size:  # one face size: columns of a view, nothing gathered
             columns = [corner_verts.reshape(-1, L)[:, i] for i in range(L)]
         else:  # gathered one column at a time: contiguous rows, ~1.5x faster to compare than 2-D fancy indexing
             starts = face_offsets[faces]
             columns = [np.take(corner_verts, starts + i) for i in range(L)]
-        bad = np.zeros(faces.size, dtype=bool)
+        bad = np.zeros(columns[0].size, dtype=bool)
         for i in range(L):
             for j in range(i + 1, L):
                 bad |= columns[i] == columns[j]
-        repeated.append(faces[bad])
+        repeated.append(np.flatnonzero(bad) if faces is None else faces[bad])
     refuse_if(np.sort(np.concatenate([np.zeros(0, np.int64), *repeated])), "degenerate_faces",
               "faces that use the same vertex twice", "FACE")  # no faces: nothing repeated, no error
     return corner_verts, face_offsets
@@ -115,20 +196,24 @@ def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True,
     knows them (Blender stores them as ``.corner_edge``); twins are then paired in
     O(k) without the sort. Not combinable with ``with_edges``.
     """
-    face_of_corner, next_corner, prev_corner = corner_cycles(face_offsets)
     k = corner_verts.size
+    # Triangles: no cycles at all (arithmetic, see HalfEdges); other faces: built once, kept.
+    cycles = None if is_all_triangles(face_offsets, k) else corner_cycles(face_offsets)
     src = corner_verts
-    dst = corner_verts[next_corner]
+    dst = next_in_faces(corner_verts, face_offsets) if cycles is None else np.take(corner_verts, cycles[1])
     if corner_edge is not None:
         if with_edges:
             raise ValueError("with_edges builds the edges itself; do not pass corner_edge with it")
-        twin = twins_from_corner_edges(src, dst, np.asarray(corner_edge, dtype=np.int64), require_manifold)
-        return HalfEdges(face_of_corner, next_corner, prev_corner, twin)
-    key = np.minimum(src, dst)                                 # built in place: (lo * n + hi) << 1 | a > b
-    key *= n_vertices
-    key += np.maximum(src, dst)
+        twin = twins_from_corner_edges(src, dst, index_array(corner_edge), require_manifold)
+        return HalfEdges(face_offsets, twin, cycles=cycles)
+    key = np.minimum(src, dst, dtype=np.int64)                 # built in place: (lo * n + hi) << 1 | a > b
+    key *= n_vertices                                          # (int64 whatever the indices' type)
+    backwards = src > dst
+    key += np.maximum(src, dst, out=dst)                       # dst is spent: no (k,) temporary
+    del dst
     key <<= 1
-    key |= src > dst
+    key |= backwards
+    del backwards
     corner_bits = max(int(k - 1).bit_length(), 1)
     if (2 * int(n_vertices) ** 2).bit_length() + corner_bits <= 63:
         packed = key
@@ -136,6 +221,21 @@ def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True,
         packed |= np.arange(k, dtype=np.int64)
         packed.sort()
         order = packed & ((1 << corner_bits) - 1)
+        if not with_edges and k % 2 == 0:
+            # A closed, consistently oriented manifold (the usual input) sorts into pairs of keys
+            # 2e, 2e + 1 (edge e once each way) at positions 2i, 2i + 1; their keys xor to exactly
+            # 1 only then (and no third half-edge can share e). Two passes over half the keys
+            # instead of the eight full passes of the general pairing below (0.8x half_edges at
+            # 983,040 corners, measured).
+            pair_bits = np.bitwise_xor(packed[0::2], packed[1::2])
+            pair_bits >>= corner_bits
+            if (pair_bits == 1).all():
+                twin = np.empty(k, dtype=np.int64)
+                a, b = order[0::2], order[1::2]
+                twin[a] = b
+                twin[b] = a
+                return HalfEdges(face_offsets, twin, cycles=cycles)
+            del pair_bits
         sorted_key = packed
         sorted_key >>= corner_bits
     else:
@@ -168,15 +268,14 @@ def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True,
     twin[a] = b
     twin[b] = a
     if not with_edges:
-        return HalfEdges(face_of_corner, next_corner, prev_corner, twin)
+        return HalfEdges(face_offsets, twin, cycles=cycles)
     starts_run = np.concatenate([[True], ~same_edge])
     run_starts = np.flatnonzero(starts_run)
     edge_of_corner = np.empty(k, dtype=np.int64)
     edge_of_corner[order] = np.cumsum(starts_run) - 1
     first_key = edge_key[run_starts]
     edges = np.stack([first_key // n_vertices, first_key % n_vertices], axis=1)
-    return HalfEdges(face_of_corner, next_corner, prev_corner, twin,
-                     edge_of_corner, edges, np.diff(np.append(run_starts, k)))
+    return HalfEdges(face_offsets, twin, edge_of_corner, edges, np.diff(np.append(run_starts, k)), cycles=cycles)
 
 
 def sorted_edges(corner_verts, face_offsets, n_vertices):
@@ -188,14 +287,11 @@ def sorted_edges(corner_verts, face_offsets, n_vertices):
     place, so the peak stays near 4 (k,) int64 arrays (about 190 MiB at 6 million corners,
     against 620 MiB for :func:`half_edges`).
     """
-    corner_verts = np.asarray(corner_verts, dtype=np.int64)
+    corner_verts = index_array(corner_verts)
     k = corner_verts.size
     n = int(n_vertices)
-    next_corner = np.arange(1, k + 1, dtype=np.int64)
-    next_corner[face_offsets[1:] - 1] = face_offsets[:-1]   # the last corner wraps to the first
-    dst = np.take(corner_verts, next_corner)
-    del next_corner
-    key = np.minimum(corner_verts, dst)
+    dst = next_in_faces(corner_verts, face_offsets)
+    key = np.minimum(corner_verts, dst, dtype=np.int64)     # int64 keys whatever the indices' type
     np.maximum(corner_verts, dst, out=dst)
     key *= n
     key += dst                                               # lo * n + hi
@@ -236,23 +332,37 @@ def twins_from_corner_edges(src, dst, corner_edge, require_manifold=True):
     if corner_edge.shape != (k,) or (k and corner_edge.min() < 0):
         raise MeshError("malformed", f"expected {k} non-negative corner edge indices", (), "EDGE")
     n_edges = int(corner_edge.max()) + 1 if k else 0
-    corners_per_edge = np.bincount(corner_edge, minlength=n_edges)
-    corner = np.arange(k, dtype=np.int64)
-    if k and corners_per_edge.max() <= 2:
-        # Every edge has one or two corners (the usual case): the other corner of an edge is the
-        # sum of its first and last corner less this one, by two scatters and two gathers
-        # (at 983,040 corners 2x faster than the general pass below, which pairs by masks).
-        first = np.empty(n_edges, dtype=np.int64)
+    if k:
+        # The usual case, every edge with one or two corners: the other corner of an edge is the
+        # sum of its first and last corner less this one, by two scatters and two gathers (at
+        # 983,040 corners 2x faster than the general pass below, which pairs by masks). An edge
+        # has at most two corners exactly when every corner is its edge's first or last one, so
+        # no bincount is needed. Scratch in int32 below 2**31 corners (the sum is int64): 150
+        # MiB instead of 210 at the peak of 6 million corners.
+        index_type = np.int32 if k < 2 ** 31 else np.int64
+        corner = np.arange(k, dtype=index_type)
+        first = np.empty(n_edges, dtype=index_type)
         first[corner_edge[::-1]] = corner[::-1]
-        last = np.empty(n_edges, dtype=np.int64)
+        last = np.empty(n_edges, dtype=index_type)
         last[corner_edge] = corner
-        twin = np.take(first, corner_edge)
-        twin += np.take(last, corner_edge)
+        gathered = np.take(first, corner_edge)
+        at_an_end = gathered == corner
+        twin = gathered.astype(np.int64)
+        del first
+        np.take(last, corner_edge, out=gathered)
+        del last
+        at_an_end |= gathered == corner
+        twin += gathered
+        del gathered
         twin -= corner
         paired = twin != corner
-        if (np.take(src, twin) == dst)[paired].all():   # all opposite: a consistent manifold
+        if at_an_end.all() and (np.take(src, twin) == dst)[paired].all():   # all opposite: a consistent manifold
             twin[~paired] = -1
             return twin
+        del twin, paired, at_an_end
+    corner_edge = corner_edge.astype(np.int64, copy=False)
+    corners_per_edge = np.bincount(corner_edge, minlength=n_edges)
+    corner = np.arange(k, dtype=np.int64)
     kept = np.empty(n_edges, dtype=np.int64)
     kept[corner_edge] = corner
     partner = kept[corner_edge]
@@ -305,7 +415,7 @@ def vertex_rings(corner_verts, he, n_vertices):
     valence = np.bincount(corner_verts, minlength=n_vertices)
     offsets = np.zeros(n_vertices + 1, dtype=np.int64)
     np.cumsum(valence, out=offsets[1:])
-    successor = np.take(he.twin, he.prev_corner)           # np.take: ~1.5x faster than indexing
+    successor = next_in_faces(he.twin, he.face_offsets, he, step=-1)   # twin[prev_corner]
 
     chain_starts = np.flatnonzero(he.twin < 0)
     starts_per_vertex = np.bincount(corner_verts[chain_starts], minlength=n_vertices)
@@ -319,16 +429,25 @@ def vertex_rings(corner_verts, he, n_vertices):
 
     ring = np.empty(k, dtype=np.int64)
     visited = np.zeros(n_vertices, dtype=np.int64)
-    active = np.flatnonzero(valence > 0)
-    first = current = np.take(start, active)
-    position = offsets[active]
+    if valence.all():  # no loose vertices (the usual case): every vertex walks, nothing gathered
+        active = np.arange(n_vertices, dtype=np.int64)
+        first = current = start
+        position = offsets[:-1].copy()
+    else:
+        active = np.flatnonzero(valence > 0)
+        first = current = np.take(start, active)
+        position = offsets[active]
     ring[position] = current
+    closed = chain_starts.size == 0        # then no walk meets a boundary (-1): one compare per step
     step = 1
     while active.size:
         following = np.take(successor, current)
-        going = (following >= 0) & (following != first)
+        going = following != first
+        if not closed:
+            going &= following >= 0
         if going.all():  # nobody finished: skip the compaction
-            current, position = following, position + 1
+            current = following
+            position += 1                  # our own array: in place
         else:
             visited[active[~going]] = step
             active, current, first = active[going], following[going], first[going]

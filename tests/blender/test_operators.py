@@ -197,3 +197,38 @@ def test_register_unregister_register(scene, installed):
     assert hasattr(bpy.types, "OBJECT_OT_to_simplex_mesh")
     select_only(mesh_object("Ball", *icosphere(1)))
     assert bpy.ops.object.to_simplex_mesh() == {"FINISHED"}
+
+
+@pytest.mark.parametrize("mesh", [icosphere(3), open_cap()], ids=["closed", "open"])
+def test_operators_agree_with_the_float64_conversion_within_1e6_of_the_diagonal(scene, installed, mesh):
+    """The operators convert in Blender's float32 (blender/conversion.py OPERATOR_DTYPE), the batch
+    command in float64: as stored, the two results differ by at most 1e-6 of the diagonal plus
+    one float32 step of the coordinates (the rounding both go through), both ways."""
+    conversion = installed.blender.conversion
+    V, F = mesh
+    V = V + 0.01 * np.random.default_rng(3).standard_normal(V.shape)
+    source = mesh_object("Noisy", V, F)
+    scale = float(np.linalg.norm(V.max(axis=0) - V.min(axis=0)))
+    assert conversion.read_source(source.data, dtype=np.float32).polygon_mesh.points.dtype == np.float32
+    assert conversion.read_source(source.data).polygon_mesh.points.dtype == np.float64
+
+    def assert_close(fast_object, exact_mesh):
+        fast, exact = points_of(fast_object).astype(np.float64), points_of_mesh(exact_mesh)
+        assert fast.shape == exact.shape
+        assert (np.abs(fast - exact) <= 1e-6 * scale + np.spacing(np.abs(exact).astype(np.float32))).all()
+
+    select_only(source)
+    assert bpy.ops.object.to_simplex_mesh() == {"FINISHED"}
+    simplex = bpy.context.active_object
+    exact_simplex = conversion.simplex_from_mesh(source.data, "exact", "tangent_planes", 1 / 6).mesh
+    assert_close(simplex, exact_simplex)
+    assert bpy.ops.object.to_triangulation() == {"FINISHED"}
+    back = bpy.context.active_object
+    assert_close(back, conversion.triangles_from_mesh(simplex.data, "exact back", "tangent_planes", 1 / 6).mesh)
+    np.testing.assert_array_equal(faces_of(back), F.ravel())
+
+
+def points_of_mesh(mesh):
+    co = np.empty(3 * len(mesh.vertices), dtype=np.float32)
+    mesh.vertices.foreach_get("co", co)
+    return co.reshape(-1, 3).astype(np.float64)
