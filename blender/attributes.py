@@ -23,7 +23,7 @@ flat/smooth shading and sharp edges (the operators report this as a warning).
 
 Beside the attributes: vertex groups (POINT FLOAT weights; read through a temporary Geometry
 Nodes evaluation, written with ``geometry.attribute_convert``, both whole arrays; a vertex
-with weight 0 is not a member of the group), shape keys (``foreach_get("co")`` per key),
+with weight 0 is not a member of the group), shape keys (``points.foreach_get("co")`` per key),
 the active and render UV maps, and the active and default color attributes.
 """
 
@@ -33,6 +33,7 @@ import bpy
 import numpy as np
 
 from ..core.attributes import DATA_TYPES, Attribute
+from .mesh_data import interleaved_float32
 
 FOREACH_KEY = {  # Blender data type -> the foreach property holding its values
     "FLOAT": "value", "INT": "value", "INT8": "value", "BOOLEAN": "value", "FLOAT2": "vector",
@@ -257,7 +258,9 @@ def read_shape_keys(mesh):
         info.update((name, getattr(block, name)) for name in ShapeKeys.BLOCK_FIELDS if hasattr(block, name))
         blocks.append(info)
         positions = np.empty(3 * n, dtype=np.float32)
-        block.data.foreach_get("co", positions)
+        # ``points`` (Blender 4.1+) reads the key's positions as one array: 0.25 ms instead of 10 ms
+        # through ``data`` (element by element) at 163,842 vertices, measured
+        block.points.foreach_get("co", positions)
         co[block.name] = positions.reshape(n, 3).astype(np.float64)
     return ShapeKeys(blocks, co, key.use_relative, key.eval_time), None
 
@@ -271,7 +274,7 @@ def write_shape_keys(mesh, shape_keys, co):
         blocks = {}
         for info in shape_keys.blocks:
             block = obj.shape_key_add(name=info["name"], from_mix=False)
-            block.data.foreach_set("co", np.ascontiguousarray(co[info["name"]], dtype=np.float32).ravel())
+            block.points.foreach_set("co", interleaved_float32(co[info["name"]]))   # as in read_shape_keys
             blocks[info["name"]] = block
     for info in shape_keys.blocks:
         block = blocks[info["name"]]

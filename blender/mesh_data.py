@@ -58,6 +58,22 @@ def mesh_edges(mesh, dtype=np.int64):
     return edges.reshape(-1, 2).astype(dtype, copy=False)
 
 
+def interleaved_float32(points):
+    """(3n,) float32 x0 y0 z0 x1 ... of (n, 3) points, as ``foreach_set("vector")`` takes them.
+
+    The core's points are often a transposed (3, n) block; copied column by column into the
+    (n, 3) layout this is 0.35-0.75x the time of ``np.ascontiguousarray`` (1.0 against 1.3-2.9
+    ms at 327,680 points, measured), which walks the transposed strides element by element.
+    """
+    points = np.asarray(points)
+    if points.dtype == np.float32 and points.flags.c_contiguous:
+        return points.ravel()
+    out = np.empty((points.shape[0], 3), dtype=np.float32)
+    for k in range(3):
+        out[:, k] = points[:, k]
+    return out.ravel()
+
+
 def new_mesh(name, points, corner_verts, face_offsets, edges=None, corner_edge=None):
     """A new bpy mesh from (n, 3) points and polygon CSR.
 
@@ -71,7 +87,7 @@ def new_mesh(name, points, corner_verts, face_offsets, edges=None, corner_edge=N
     mesh.loops.add(corner_verts.size)
     mesh.polygons.add(face_offsets.size - 1)
     if points.size:
-        mesh.attributes["position"].data.foreach_set("vector", np.ascontiguousarray(points, dtype=np.float32).ravel())
+        mesh.attributes["position"].data.foreach_set("vector", interleaved_float32(points))
     if corner_verts.size:
         mesh.attributes[".corner_vert"].data.foreach_set("value", np.asarray(corner_verts, dtype=np.int32))
     mesh.polygons.foreach_set("loop_start", np.asarray(face_offsets[:-1], dtype=np.int32))  # int32 given: no copy
@@ -139,12 +155,14 @@ def triangulated_mesh(mesh):
     the mesh already has (Suzanne has such a pair of quads around a valence-2 vertex): those
     quads are split along their other diagonal.
     """
+    if len(mesh.loops) == 3 * len(mesh.polygons):
+        # every face has at least 3 corners, so these are all triangles: nothing to read (the
+        # corners read as int64 to find that out cost 3-4 ms at 327,680 triangles, measured)
+        yield mesh, 0
+        return
     corner_verts, offsets = mesh_polygons(mesh)
     sizes = np.diff(offsets)
     split = int(np.count_nonzero(sizes != 3))
-    if split == 0:
-        yield mesh, 0
-        return
     triangles = bmesh_triangulated(mesh, {})
     try:
         F = mesh_polygons(triangles)[0].reshape(-1, 3)

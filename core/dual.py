@@ -113,7 +113,8 @@ def to_triangles(points, corner_verts, face_offsets, lead_face=None,
     points: (S, 3) float (float32 computed in float32, as in :func:`to_simplex`); corner_verts (k,),
     face_offsets (f+1,) polygon faces.
     lead_face: optional (S,) from :func:`to_simplex`, to restore each triangle's first corner.
-    corner_edge: optional (k,) edge id of every corner, when the caller has them.
+    corner_edge: optional (k,) edge id of every corner, when the caller has them (a closed simplex
+    mesh needs no twins: then they are not read, see :meth:`.DualTopology.from_simplex`).
     refine: 0 (the paper's single pass) or at most this many Gauss-Newton iterations of
     :func:`.refine.refine_triangulation`: the triangulation whose simplex mesh (this
     method and w) is closest to ``points`` in least squares; tolerance: stop once the RMS
@@ -126,9 +127,9 @@ def to_triangles(points, corner_verts, face_offsets, lead_face=None,
     if P.ndim != 2:
         raise MeshError("bad_points", f"expected (n, 3) points, got shape {P.shape}")
     topology = DualTopology.from_simplex(corner_verts, face_offsets, P.shape[0], lead_face, corner_edge)
-    used = np.zeros(P.shape[0], dtype=bool)
-    used[topology.face_corner_verts] = True
-    if not used.all():  # loose points may hold anything: zero them (every point used: no (S, 3) copy)
+    if topology.dropped_vertices:  # loose points may hold anything: zero them (none: no (S, 3) copy)
+        used = np.zeros(P.shape[0], dtype=bool)   # (the topology counts them: no (k,) scatter otherwise)
+        used[topology.face_corner_verts] = True
         P = np.where(used[:, None], P, 0.0)
     P = check_points(P, P.shape[0], "points", keep_float32=True)
     V = triangulation_points(P, topology, method, w, sharpen)

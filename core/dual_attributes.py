@@ -75,7 +75,7 @@ from .dual_topology import DualTopology
 from .errors import MeshError, refuse_if
 from .simplex_geometry import simplex_attribute_values
 from .tangent_planes import DEFAULT_SHARPEN, DEFAULT_W
-from .topology import corner_cycles, face_offsets_of_triangles, index_array, sorted_edges
+from .topology import corner_cycles, face_offsets_of_triangles, index_array, next_in_faces, sorted_edges
 
 TO_SIMPLEX = "to_simplex"
 TO_TRIANGLES = "to_triangles"
@@ -266,7 +266,6 @@ def simplex_elements(topology, n_source_points, source_edges=None, source_corner
     if known is not None:
         corner_source = np.zeros(K, dtype=index_type)
         corner_source[np.asarray(known).ravel()] = np.arange(3 * T, dtype=index_type)
-        position = (corner_source % 3).astype(np.int8)   # corner 3t + k (helpers: 0, t = 0) has k = corner % 3
     else:
         position = getattr(topology, "corner_position", None)         # j is corner 0, 1 or 2 of t
         if position is None:  # a topology not from from_triangles: compare t's corners with j
@@ -277,10 +276,13 @@ def simplex_elements(topology, n_source_points, source_edges=None, source_corner
         corner_source = t.astype(index_type)                             # a copy: t may be dual_cv itself
         corner_source *= 3
         corner_source += position
-    # the corner before, in its triangle: 3t + PREVIOUS[k] = corner - 1, or + 2 at k = 0
-    previous_source = corner_source - index_type(1)
-    np.add(previous_source, index_type(3), out=previous_source, where=position == 0)
-    del position, t
+        del position
+    # the edge of simplex corner (t_s at j) is the edge entering j in t_s (shared with t_(s+1)):
+    # the source's corner edges shifted by one corner within each triangle (a sequential copy),
+    # gathered once. 0.6x the time of building the previous corners (a masked add) and
+    # gathering through them (3.6 against 5.7 ms at 327,680 triangles, measured).
+    entering_edge = next_in_faces(corner_edge, face_offsets_of_triangles(T), step=-1)[corner_source]
+    del t
     bv = topology.boundary_vertices
     start, end = offsets[bv], offsets[bv + 1]
     if not closed:  # face v = [corner(v), midpoint(e_out), t_1 ... t_k, midpoint(e_in)]
@@ -294,6 +296,27 @@ def simplex_elements(topology, n_source_points, source_edges=None, source_corner
     point_source[topology.corner_vertex] = dual_cv[start + 2]
 
     # edges: the dual of every source edge with faces, in the source's order, then the helper edges
+    if closed and 2 * E_source == 3 * T:
+        # Closed, and as many edges as corner pairs: every edge has exactly two corners, one
+        # running as the edge is stored (its triangle is the dual edge's first point), one
+        # against it. One gather and one scatter of the corners' triangles into the flat
+        # edge table (0.55x the corner-pair scatters and masked copies below: 5.4 against 9.7
+        # ms at 327,680 triangles, measured). Zero-filled so that an edge table that
+        # disagrees with the corners (two corners on one side) leaves valid indices.
+        backward = np.ascontiguousarray(source_edges[:, 0])[corner_edge] != cv_caller   # int32: no widened copy
+        del cv_caller
+        slot = np.add(corner_edge, corner_edge, dtype=index_type)
+        slot += backward
+        del backward
+        edges = np.zeros((E_source, 2), dtype=index_type)
+        edges.ravel()[slot] = np.arange(K, dtype=index_type) // index_type(3)
+        del slot
+        return DualElements(
+            direction=TO_SIMPLEX, corner_verts=dual_cv, face_offsets=offsets, edges=edges,
+            corner_edge=entering_edge.astype(index_type, copy=False), point_source=point_source,
+            face_source=caller, edge_source=np.arange(E_source, dtype=index_type), corner_source=corner_source,
+            loose_points=loose_points, loose_source=loose_source, real_corners=real, dropped_edges=0,
+            topology=topology, point_gather=np.maximum(point_source, 0) if L else point_source)
     first, last = edge_corner_pair(corner_edge, E_source, index_type)
     every_edge = E_source == 0 or first.min() >= 0   # no loose edges: the kept edges are all, in order
     kept = np.arange(E_source, dtype=index_type) if every_edge else np.flatnonzero(first >= 0).astype(index_type)
@@ -338,9 +361,6 @@ def simplex_elements(topology, n_source_points, source_edges=None, source_corner
     del a_is_left, left, right, first, last, a_corner, b_corner
     edge_source = kept if not B else np.concatenate([kept, np.repeat(corner_edge[boundary_corner], 2).astype(index_type)])
 
-    # the edge of simplex corner (t_s at j): the edge entering j in t_s, shared with t_(s+1)
-    entering_edge = corner_edge[previous_source]
-    del previous_source
     dual_corner_edge = entering_edge if E_kept == E_source else dual_of_edge[entering_edge]
     dual_corner_edge = dual_corner_edge.astype(index_type, copy=False)
     del entering_edge
@@ -396,6 +416,9 @@ def triangle_elements(topology, source_edges=None, source_corner_edge=None):
     source_edges, corner_edge = source_edges_and_corner_edge(cv, offsets, S, source_edges, source_corner_edge)
     loose_source = loose_of(S, cv) if topology.dropped_vertices else np.empty(0, np.int64)
     L = loose_source.size
+    E_source = len(source_edges)
+    if topology.midpoint_vertex.size == 0 and 2 * E_source == cv.size:
+        return closed_triangle_elements(topology, source_edges, corner_edge, loose_source)
     face_of_corner, _, previous_corner = corner_cycles(offsets)
 
     # corners: triangulation corner (i, k) <- the simplex corner of point p_i in face triangles[i, k]
@@ -407,7 +430,6 @@ def triangle_elements(topology, source_edges=None, source_corner_edge=None):
 
 
     # edges: every simplex edge between two faces, in the simplex order (helper edges have one face)
-    E_source = len(source_edges)
     first, last = edge_corner_pair(corner_edge, E_source)
     kept = np.flatnonzero(first != last)   # two corners; one is a helper edge, none a loose edge
     dual_of_edge = np.full(E_source, -1, dtype=np.int64)
@@ -431,6 +453,66 @@ def triangle_elements(topology, source_edges=None, source_corner_edge=None):
         face_source=topology.triangle_vertex, edge_source=kept, corner_source=corner_source,
         loose_points=N + np.arange(L, dtype=np.int64), loose_source=loose_source,
         real_corners=np.ones(3 * T, dtype=bool), dropped_edges=int(np.count_nonzero(first < 0)),
+        topology=topology, point_gather=np.maximum(point_source, 0))
+
+
+def closed_triangle_elements(topology, source_edges, corner_edge, loose_source):
+    """:func:`triangle_elements` of a closed simplex mesh whose every edge has two faces (no
+    helper, no loose edge: twice as many corners as edges), by whole-array passes that need no
+    corner cycles: 0.45x the general path's time (15-17 against 35-37 ms at 327,680 triangles, paired).
+
+    An edge (p, q) has one corner running p -> q (its face is the dual edge's second vertex) and
+    one running q -> p (the first): one gather of p and one scatter of the corners' faces into
+    the flat edge table, instead of the corner-pair scatters and two gathers through them. The
+    edge entering a corner is the corner edges shifted by one within each face (two sequential
+    copies), instead of a gather through the previous corners (built as an int64 array).
+    """
+    T, N = topology.n_triangles, topology.n_vertices
+    cv, offsets = topology.face_corner_verts, topology.face_offsets
+    K, E = cv.size, len(source_edges)
+    face_of_corner = np.repeat(np.arange(N, dtype=np.int64), np.diff(offsets))
+    known = topology.triangle_corners
+    corner_source = (simplex_corners_of_triangles(topology, face_of_corner) if known is None
+                     else np.asarray(known, dtype=np.int64).ravel())
+    # fancy indexing: np.take would widen int32 corner edges to an int64 copy first (k,)
+    start = np.ascontiguousarray(source_edges[:, 0])[corner_edge]
+    end = np.ascontiguousarray(source_edges[:, 1])[corner_edge]
+    if start.dtype == np.int32 and 2 * topology.n_simplex_vertices >= 2 ** 31:
+        start = start.astype(np.int64)                                 # the sum below must not wrap
+    forward = start == cv
+    # The caller's corner edges are checked nowhere else on this path (the closed topology never
+    # reads them): each corner's edge must join its vertex to the next one (the other end is the
+    # ends' sum less this one), once each way. 6-8 ms at 327,680 triangles; a wrong table would
+    # give Blender edges that no face has.
+    joins = forward | (end == cv)
+    start += end
+    joins &= start == cv + next_in_faces(cv, offsets)
+    del start, end
+    slot = np.add(corner_edge, corner_edge, dtype=np.int32 if 2 * E < 2 ** 31 else np.int64)
+    slot += forward
+    del forward
+    once = np.zeros(2 * E, dtype=bool)
+    once[slot] = True                                                  # 2E corners fill 2E slots: a permutation
+    if not (joins.all() and once.all()):
+        raise MeshError("malformed", "corner edges disagree with the corners' vertices", (), "EDGE")
+    del joins, once
+    # zero-filled: an edge table that disagrees with its corners (two on one side) still gives valid indices
+    edges = np.zeros((E, 2), dtype=np.int64)
+    edges.ravel()[slot] = face_of_corner
+    del slot, face_of_corner
+    entering_edge = np.empty(K, dtype=corner_edge.dtype)
+    entering_edge[1:] = corner_edge[:-1]
+    entering_edge[offsets[:-1]] = corner_edge[offsets[1:] - 1]   # a face's first corner: its last one's edge
+    dual_corner_edge = entering_edge[corner_source]
+    del entering_edge
+    L = loose_source.size
+    point_source = np.concatenate([np.arange(N, dtype=np.int64), np.full(L, -1, dtype=np.int64)])
+    return DualElements(
+        direction=TO_TRIANGLES, corner_verts=topology.triangles.ravel(), face_offsets=face_offsets_of_triangles(T),
+        edges=edges, corner_edge=dual_corner_edge, point_source=point_source,
+        face_source=topology.triangle_vertex, edge_source=np.arange(E, dtype=np.int64), corner_source=corner_source,
+        loose_points=N + np.arange(L, dtype=np.int64), loose_source=loose_source,
+        real_corners=np.ones(3 * T, dtype=bool), dropped_edges=0,
         topology=topology, point_gather=np.maximum(point_source, 0))
 
 
@@ -466,9 +548,9 @@ def recorded_point_slots(attributes, elements):
             return None
         wanted = np.concatenate([wanted, np.asarray(loose_record.values, dtype=np.int64).ravel()[elements.loose_source]])
     P = N + L
-    if wanted.size != P or wanted.min() < 0 or wanted.max() >= P or (np.bincount(wanted, minlength=P) != 1).any():
+    if wanted.size != P or np.array_equal(wanted, np.arange(P)):   # the canonical order (the usual case): no count
         return None
-    if (wanted == np.arange(P)).all():
+    if wanted.min() < 0 or wanted.max() >= P or (np.bincount(wanted, minlength=P) != 1).any():
         return None
     return wanted
 
@@ -574,6 +656,26 @@ def segment_majority(values, offsets, counted=None):
     return best.view(values.dtype)
 
 
+def constant_value(values):
+    """``values[0]`` when all of (n,) ``values`` are equal (n > 0), else None: a majority of
+    them is that value whatever the segments, with no (k,) gather (the usual ``sharp_face``, all
+    flat or all smooth: 0.2 instead of 2.5 ms at 983,040 corners, measured)."""
+    values = np.asarray(values)
+    if values.ndim != 1 or values.size == 0:
+        return None
+    numbers = values.view(np.int8) if values.dtype == np.bool_ else values
+    return values[0] if numbers.min() == numbers.max() else None
+
+
+def gathered_majority(values, index, offsets, counted=None):
+    """:func:`segment_majority` of ``values[index]`` (index (k,) into (n,) values), gathering only
+    when the values are not all one (see :func:`constant_value`)."""
+    same = constant_value(values)
+    if same is not None:
+        return np.full(offsets.size - 1, same, dtype=np.asarray(values).dtype)
+    return segment_majority(np.take(values, index, mode="clip"), offsets, counted)
+
+
 def face_majority(attribute, elements):
     """The dual's own FACE value of a :data:`MAJORITY` attribute given on the source's faces."""
     if elements.direction == TO_SIMPLEX:   # a real corner's point is its triangle; helpers are not counted
@@ -581,7 +683,7 @@ def face_majority(attribute, elements):
         member_faces, counted = elements.corner_verts, None if closed else elements.real_corners
     else:
         member_faces, counted = elements.topology.triangles.ravel(), None
-    values = segment_majority(np.take(attribute.values, member_faces, mode="clip"), elements.face_offsets, counted)
+    values = gathered_majority(attribute.values, member_faces, elements.face_offsets, counted)
     return Attribute("FACE", attribute.data_type, values)
 
 
@@ -597,16 +699,25 @@ def point_mean_weights(weights, elements):
     if elements.direction == TO_SIMPLEX:
         caller = topology.source_vertex
         out = np.empty(elements.n_points)
-        out[:topology.n_triangles] = np.take(w, np.take(caller, topology.triangles)).mean(axis=1)
+        # (a + b + c) / 3 by columns is .mean(axis=1) to the bit (numpy reduces 3 elements left to
+        # right), 0.4x its time; and with no loose vertices the caller's numbering is the topology's
+        corners = np.take(w, np.take(caller, topology.triangles)) if topology.dropped_vertices else w[topology.triangles]
+        out[:topology.n_triangles] = corners[:, 0] + corners[:, 1]
+        out[:topology.n_triangles] += corners[:, 2]
+        out[:topology.n_triangles] /= 3
+        del corners
         out[topology.midpoint_vertex] = w[caller[topology.boundary_edges]].mean(axis=1)
         out[topology.corner_vertex] = w[caller[topology.boundary_vertices]]
     else:
         offsets, cv = topology.face_offsets, topology.face_corner_verts
-        is_triangle = np.zeros(topology.n_simplex_vertices, dtype=bool)
-        is_triangle[topology.triangle_vertex] = True
-        counted = is_triangle[cv]
-        total = np.add.reduceat(np.where(counted, w[cv], 0.0), offsets[:-1])
-        face_mean = total / np.add.reduceat(counted.astype(np.int64), offsets[:-1])
+        if topology.midpoint_vertex.size == 0:   # closed: every corner is at a triangle point, all counted
+            face_mean = np.add.reduceat(w[cv], offsets[:-1]) / np.diff(offsets)
+        else:
+            is_triangle = np.zeros(topology.n_simplex_vertices, dtype=bool)
+            is_triangle[topology.triangle_vertex] = True
+            counted = is_triangle[cv]
+            total = np.add.reduceat(np.where(counted, w[cv], 0.0), offsets[:-1])
+            face_mean = total / np.add.reduceat(counted.astype(np.int64), offsets[:-1])
         out = face_mean[elements.point_gather]
     out[elements.loose_points] = w[elements.loose_source]
     return out.astype(np.float32)
@@ -636,8 +747,10 @@ def still_derived(name, attribute, stash, elements, loose_stash=None, is_group=F
     values = np.asarray(stash.values)
     if is_group and attribute.domain == "POINT" and stash.domain == "FACE" and stash.data_type == "FLOAT":
         # either way a point's derived weight is the mean over the faces around it (see point_mean_weights)
-        face_of_corner = np.repeat(np.arange(offsets.size - 1), np.diff(offsets))
-        sums = np.bincount(cv, weights=np.take(values.astype(np.float64), face_of_corner), minlength=len(attribute.values))
+        # every corner weighted by its face's value: repeated face by face (sequential), the same
+        # array as a gather through the corners' faces at a third of the time
+        sums = np.bincount(cv, weights=np.repeat(values.astype(np.float64), np.diff(offsets)),
+                           minlength=len(attribute.values))
         counts = np.bincount(cv, minlength=len(attribute.values))
         expected = np.divide(sums, counts, out=np.zeros_like(sums), where=counts > 0)
         if elements.loose_source.size:
@@ -646,7 +759,7 @@ def still_derived(name, attribute, stash, elements, loose_stash=None, is_group=F
         return bool(np.allclose(np.asarray(attribute.values, dtype=np.float64), expected, rtol=0, atol=1e-6))
     if name in MAJORITY and attribute.domain == "FACE" and stash.domain == "POINT" \
             and stash.data_type == attribute.data_type:
-        expected = segment_majority(np.take(values, cv), offsets, counted)
+        expected = gathered_majority(values, cv, offsets, counted)
         return bool(np.array_equal(expected, np.asarray(attribute.values)))
     return False
 
@@ -822,7 +935,8 @@ def convert(mesh, direction, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT
         tm = to_triangles(points, mesh.corner_verts, mesh.face_offsets, lead, method, w, sharpen, corner_edge,
                           refine=refine)
         elements = dual_elements(tm.topology, TO_TRIANGLES, n, mesh.edges, corner_edge)
-        positions = np.concatenate([tm.vertices, points[elements.loose_source]])
+        positions = (np.concatenate([tm.vertices, points[elements.loose_source]]) if elements.loose_source.size
+                     else tm.vertices)   # no loose points: no copy
         slot = recorded_point_slots(attributes, elements)
         if slot is not None:
             elements = reordered_points(elements, slot)

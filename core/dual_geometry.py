@@ -83,11 +83,14 @@ def simplex_normals_and_radii(Pt, topology):
     A near-degenerate neighbour triangle has a huge circumradius but an unreliable normal,
     so the radius is capped at the triangle's longest edge (eq. 23 weights by r^2).
     """
-    rows = np.flatnonzero(topology.neighbours[:, 0] >= 0)
-    ring = np.ascontiguousarray(topology.neighbours[rows].T)            # (3, s)
-    normals = np.zeros_like(Pt)
-    radii = np.zeros(Pt.shape[1], Pt.dtype)
-    every = rows.size == Pt.shape[1]  # then blocks are slices, much cheaper to scatter into
+    S = Pt.shape[1]
+    # a triangle's point for every simplex point (closed, no loose ones): every row has neighbours
+    rows = np.arange(S) if topology.n_triangles == S else np.flatnonzero(topology.neighbours[:, 0] >= 0)
+    every = rows.size == S  # then blocks are slices, much cheaper to scatter into
+    # every row: the table's transposed view, its blocks made contiguous by np.take (no (3, S) copy)
+    ring = topology.neighbours.T if every else np.ascontiguousarray(topology.neighbours[rows].T)   # (3, s)
+    normals = np.empty_like(Pt) if every else np.zeros_like(Pt)   # every row written: nothing to clear
+    radii = np.empty(Pt.shape[1], Pt.dtype) if every else np.zeros(Pt.shape[1], Pt.dtype)
     for block in chunks(rows.size):
         target = block if every else rows[block]
         p = np.take(Pt, ring[:, block], axis=1)                         # (3, 3 neighbours, b)
@@ -104,12 +107,25 @@ def simplex_normals_and_radii(Pt, topology):
 
 
 def face_groups(topology, faces):
-    """Split ``faces`` by size: [(faces of size L, (L, f_L) corner vertex ids), …]."""
-    offsets = topology.face_offsets
-    sizes = offsets[faces + 1] - offsets[faces]
-    return [(faces[sizes == L],
-             topology.face_corner_verts[offsets[faces[sizes == L]][None, :] + np.arange(L)[:, None]])
-            for L in np.unique(sizes)]
+    """Split ``faces`` by size: [(faces of size L, (L, f_L) intp corner vertex ids), …] (ascending L)."""
+    offsets, cv = topology.face_offsets, topology.face_corner_verts
+    every = faces.size == offsets.size - 1 and bool((faces == np.arange(faces.size)).all())   # all, in order
+    sizes = np.diff(offsets) if every else offsets[faces + 1] - offsets[faces]
+    groups = []
+    # the sizes present by a count, not a sort (np.unique: 3 ms at 163,842 faces)
+    for L in np.flatnonzero(np.bincount(sizes)):
+        members = faces[sizes == L]
+        # intp: the tables index gathers, and np.take converts other index types on every call
+        corners = np.empty((L, members.size), dtype=np.intp)
+        if members.size == faces.size and every:   # one size: the corner table's columns, no index built
+            corners[:] = cv.reshape(-1, L).T
+        else:   # row by row: (f,) gathers at stride L, nearly sequential
+            index = offsets[members].astype(np.intp)
+            for i in range(L):
+                corners[i] = np.take(cv, index, mode="clip")   # in range: no checked copy
+                index += 1
+        groups.append((members, corners))
+    return groups
 
 
 def face_centroids(Pt, topology, groups=None):
@@ -163,17 +179,29 @@ def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpe
     interior = topology.interior_vertices
     groups = face_groups(topology, interior)
     every_face = groups if interior.size == topology.n_vertices else None
-    centroid = face_centroids(Pt, topology, every_face) if method == CENTER_OF_MASS or sharpen else None
+    # float32, closed, sharpened tangent planes (the operators' path): the corner positions are
+    # gathered once for the centroids and kept for the solve, 0.97x the time at 327,680 points
+    # (their gather was 2.9 ms) for 3 x 4 bytes per corner (47 MiB at 1.3 million points, under
+    # the float64 path's peak, where it would be twice that and is not done)
+    keep_corners = Pt.dtype == np.float32 and every_face is not None and method != CENTER_OF_MASS and sharpen
+    corner_positions = [None] * len(groups)
+    if keep_corners:
+        corner_positions = [gather(Pt, corners) for _, corners in groups]      # (3, L, f) each
+        centroid = np.empty((3, topology.n_vertices), Pt.dtype)
+        for (faces, _), positions in zip(groups, corner_positions):
+            centroid[:, faces] = positions.mean(axis=1)          # as face_centroids: the same sums
+    else:
+        centroid = face_centroids(Pt, topology, every_face) if method == CENTER_OF_MASS or sharpen else None
     V = centroid if method == CENTER_OF_MASS else np.empty((3, topology.n_vertices), Pt.dtype)
     V[:, topology.boundary_vertices] = gather(Pt, topology.corner_vertex)  # borders stay where they are
     if method != CENTER_OF_MASS:
         normals, radii = simplex_normals_and_radii(Pt, topology)
         weights = radii ** 2                                                            # eq. 23
         sums = triangle_sums(centroid, topology) if sharpen else None
-        for faces, corners in groups:
+        for (faces, corners), positions in zip(groups, corner_positions):
             means = neighbour_means(centroid, sums, faces, corners) if sharpen else None
             V[:, faces] = tangent_plane_points(Pt, normals, weights, corners, w, neighbour_means=means,
-                                               sharpen=sharpen)
+                                               sharpen=sharpen, corner_positions=positions)
     if origin is not None:
         global_frame(V, origin, scale)
         V[:, topology.boundary_vertices] = P[topology.corner_vertex].T  # exact, not (p - o) + o

@@ -34,6 +34,7 @@ import numpy as np
 from .errors import MeshError, refuse_if
 from .topology import (
     check_polygons,
+    check_repeated_vertices,
     corner_step,
     face_offsets_of_triangles,
     half_edges,
@@ -217,16 +218,32 @@ class DualTopology:
 
         Every vertex must have 3 neighbours, except the boundary corners of the
         convention above; ``lead_face`` (n_points,) optional, entries that are not one
-        of the vertex's faces are ignored; ``corner_edge`` as in :meth:`from_triangles`.
+        of the vertex's faces are ignored; ``corner_edge`` as in :meth:`from_triangles`, read
+        only where twins are needed: a closed mesh (every point in 3 faces) is built by
+        :func:`closed_trivalent_topology`, which needs none (and so does not check them).
         Loose points are left out (counted).
         Refuses with :class:`MeshError`: everything :meth:`from_triangles` refuses, plus
         ``not_3_connected`` and ``bad_boundary``.
         """
-        cv, offsets = check_polygons(corner_verts, face_offsets, int(n_points), widen=False)   # int32 stays int32
+        # int32 stays int32; vertices repeated in a face are caught by the closed shortcut's own test
+        # (a point's three faces distinct), else checked below: 2.5 of check_polygons' 3.5 ms at
+        # 327,680 points (measured)
+        cv, offsets = check_polygons(corner_verts, face_offsets, int(n_points), widen=False, repeats=False)
         S = int(n_points)
         N = offsets.size - 1
         if N == 0:
             raise MeshError("empty", "the simplex mesh has no faces", (), "FACE")
+        closed = closed_trivalent_topology(cv, offsets, S, lead_face)
+        if closed is not None:
+            return closed
+        check_repeated_vertices(cv, offsets)
+        return cls.from_general_simplex(cv, offsets, S, lead_face, corner_edge)
+
+    @classmethod
+    def from_general_simplex(cls, cv, offsets, S, lead_face=None, corner_edge=None):
+        """:meth:`from_simplex` by half-edges and vertex rings: any simplex mesh (boundaries, loose
+        points), and the refusals with their precise kinds. ``cv``, ``offsets`` checked polygons."""
+        N = offsets.size - 1
         he = half_edges(cv, offsets, S, corner_edge=corner_edge)
         rings = vertex_rings(cv, he, S)
         valence, is_boundary = rings.valence, rings.is_boundary
@@ -319,3 +336,117 @@ class DualTopology:
             triangle_corners=tri_corners,
         )
 
+
+# Row 3 * backward + r: a point's three corners, stored (first, middle, last) in corner order, in
+# counter-clockwise order starting at stored column r; backward 0 is the ring first -> middle ->
+# last, backward 1 the ring first -> last -> middle.
+RING_ORDERS = np.array([[0, 1, 2], [1, 2, 0], [2, 0, 1], [0, 2, 1], [1, 0, 2], [2, 1, 0]])
+
+
+def closed_trivalent_topology(cv, offsets, S, lead_face=None):
+    """:meth:`DualTopology.from_simplex` of a closed simplex mesh (every point in exactly 3 faces:
+    no boundary, no loose point), or None when the mesh is not one (then the general pass
+    decides, and refuses what it must). ``cv``, ``offsets``: polygons checked by
+    :func:`.check_polygons` except for repeated vertices, which this checks its own way.
+
+    Fixed-width (S, 3) tables instead of half-edges and ring walks (about 0.5x the time of
+    :meth:`DualTopology.from_general_simplex` at 327,680 points, measured). A point's corners
+    are found in corner order by three scatters, the last, then the last of the others, then the
+    one left: every point gets one in each exactly when each has 3 corners (given 3S corners).
+    Corners in corner order are in ascending faces; strictly ascending for every point exactly
+    when no face uses a point twice. The first is then in the smallest face: the default lead.
+    Corner c' follows c counter-clockwise around their point when the vertex after c' in its
+    face is the vertex before c (the edge entering c, reversed, leaves c'). When the three
+    corners of every point chain so, each edge p -> u is used exactly once each way (the
+    vertices before and after a corner differ: faces repeat no point), so the mesh is a
+    closed, consistently oriented manifold with one fan per point: everything the half-edge
+    pass and the ring walk check.
+    """
+    K = cv.size
+    if K != 3 * S:
+        return None
+    # int32 scratch below 2**31 corners (the grouping takes 0.75x the time in int32, measured).
+    # Scatters keep the last write: the last corner of each point, then the last of the others (the
+    # middle), then the one left (the first): one (k,) scatter and two (S,) ones instead of a second,
+    # reversed (k,) scatter for the first corners (0.97x the time, measured).
+    index_type = np.int32 if K < 2 ** 31 else np.int64
+    corner = np.arange(K, dtype=index_type)
+    last = np.full(S, -1, dtype=index_type)
+    last[cv] = corner
+    del corner
+    if not (last >= 0).all():                        # a point in no face
+        return None
+    left = np.ones(K, dtype=bool)                    # corners not yet assigned
+    left[last] = False
+    others = np.flatnonzero(left)                    # 2S corners
+    middle = np.full(S, -1, dtype=index_type)
+    middle[np.take(cv, others)] = others
+    del others
+    if not (middle >= 0).all():                      # a point with 1 corner
+        return None
+    left[middle] = False
+    others = np.flatnonzero(left)                    # S corners
+    del left
+    first = np.full(S, -1, dtype=index_type)
+    first[np.take(cv, others)] = others
+    del others
+    if not (first >= 0).all():                       # a point with 2 corners (so another has 4 or more)
+        return None
+    stored = np.empty((S, 3), dtype=np.int64)        # (S, 3) each point's corners in corner order
+    stored[:, 0], stored[:, 1], stored[:, 2] = first, middle, last
+    del first, middle, last
+    N = offsets.size - 1
+    faces = np.take(np.repeat(np.arange(N, dtype=np.int64), np.diff(offsets)), stored)   # (S, 3) ascending
+    # strictly ascending exactly when no face uses a point twice (the check check_polygons skipped)
+    if not ((faces[:, 0] < faces[:, 1]) & (faces[:, 1] < faces[:, 2])).all():
+        return None
+    # the vertices before and after every corner side by side: one gather of (k, 2) rows instead of
+    # two of (k,) (0.8x, measured)
+    around = np.empty((K, 2), dtype=cv.dtype)
+    starts, ends = offsets[:-1], offsets[1:] - 1
+    around[1:, 0] = cv[:-1]
+    around[starts, 0] = cv[ends]
+    around[:-1, 1] = cv[1:]
+    around[ends, 1] = cv[starts]
+    around = np.take(around, stored.ravel(), axis=0).reshape(S, 3, 2)
+    before, after = around[:, :, 0], around[:, :, 1]
+    forward = after[:, 1] == before[:, 0]
+    forward &= after[:, 2] == before[:, 1]
+    forward &= after[:, 0] == before[:, 2]
+    backward = after[:, 2] == before[:, 0]
+    backward &= after[:, 1] == before[:, 2]
+    backward &= after[:, 0] == before[:, 1]
+    if not (forward | backward).all():               # not a closed manifold: the general pass says why
+        return None
+    del backward
+    start = np.zeros(S, dtype=np.int64)              # the first stored corner: the smallest face
+    if lead_face is not None:
+        wanted = np.asarray(lead_face, dtype=np.int64).ravel()
+        if wanted.size == S:                         # faces are distinct: at most one matches
+            start = np.where(faces[:, 2] == wanted, 2, (faces[:, 1] == wanted).astype(np.int64))
+    start[~forward] += 3
+    del forward
+    order = np.take(RING_ORDERS, start, axis=0)      # (S, 3) stored columns in ring order from the lead
+    del start
+    order += np.arange(0, 3 * S, 3)[:, None]         # row-local flat indices: cache-friendly gathers
+    triangle_corners = np.take(stored, order)
+    triangles = np.take(faces, order)
+    # the point across edge k of triangle (f_k, f_k+1, f_k+2) is the vertex before p in face f_k
+    neighbours = np.take(before, order)
+    del stored, faces, around, before, after, order
+    empty = np.zeros(0, dtype=np.int64)
+    return DualTopology(
+        triangles=triangles,
+        face_corner_verts=cv,
+        face_offsets=offsets,
+        triangle_vertex=np.arange(S, dtype=np.int64),
+        boundary_edges=np.zeros((0, 2), dtype=np.int64),
+        midpoint_vertex=empty,
+        boundary_vertices=empty.copy(),
+        corner_vertex=empty.copy(),
+        neighbours=neighbours,
+        n_simplex_vertices=S,
+        source_vertex=np.arange(N, dtype=np.int64),
+        dropped_vertices=0,
+        triangle_corners=triangle_corners,
+    )

@@ -90,8 +90,10 @@ def simplex_attribute_values(points, neighbours, n_rows=None):
     angle = np.zeros(P, dtype=np.float32)
     metric = np.zeros((P, 3), dtype=np.float32)
     radius = np.zeros(P, dtype=np.float32)
-    rows = np.flatnonzero(neighbours[:, 0] >= 0)
-    every = rows.size == S
+    has = neighbours[:, 0] >= 0
+    every = bool(has.all())   # (a closed mesh) then no (S,) int64 row list is built: 0.2 instead of 1 ms at S = 327,680
+    rows = None if every else np.flatnonzero(has)
+    del has
     # every row: a view, no (3, S) copy (2 x 46 MiB at 2 million points, the conversion's peak)
     ring = neighbours.T if every else np.ascontiguousarray(neighbours[rows].T)   # (3, s)
     # float32 points (the operators' path) are gathered as float32 and computed in float64 block
@@ -99,7 +101,7 @@ def simplex_attribute_values(points, neighbours, n_rows=None):
     # the time, but the Gram matrix cancels at thin neighbour triangles (on a noisy icosphere the
     # angle erred by 1.6e-2 rad, the metric by 1e-3) and even regular rows lost ~10 float32 steps.
     wide = np.float64
-    for block in chunks(rows.size):
+    for block in chunks(S if every else rows.size):
         target = block if every else rows[block]
         angle[target], radius[target], metric[target] = vertex_simplex_attributes(
             Pt[:, target].astype(wide, copy=False), np.take(Pt, ring[:, block], axis=1).astype(wide, copy=False))
@@ -122,7 +124,8 @@ def vertex_simplex_attributes(p, neighbours):
     """
     a, b, c = neighbours[:, 0], neighbours[:, 1], neighbours[:, 2]
     ab, ac, ap = b - a, c - a, p - a
-    n = cross(ab, ac)
+    # n = ab x ac by components, the same products as geometry.cross without stacking them (a copy)
+    n = (ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2], ab[0] * ac[1] - ab[1] * ac[0])
     n2 = dot(n, n)
     d00, d01, d11, d20, d21 = dot(ab, ab), dot(ab, ac), dot(ac, ac), dot(ap, ab), dot(ap, ac)
     with np.errstate(divide="ignore", invalid="ignore"):

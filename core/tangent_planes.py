@@ -49,7 +49,7 @@ KAPPA_MAX = 2.0
 
 def tangent_plane_points(positions, normals, weights, corners, w=DEFAULT_W,
                          kappa_range=(KAPPA_MIN, KAPPA_MAX), neighbour_means=None, sharpen=DEFAULT_SHARPEN,
-                         out=None):
+                         out=None, corner_positions=None):
     """Dual vertices (3, f) of f faces with L corners each; see :func:`solve_faces`.
 
     positions, normals: (3, n) per vertex of the faces' mesh (normals unit or zero);
@@ -58,16 +58,18 @@ def tangent_plane_points(positions, normals, weights, corners, w=DEFAULT_W,
     face's neighbours' mean centroid; with it the point term's center moves by
     :func:`tangential_sharpening` (factor ``sharpen``), the face normal being the
     alpha-weighted mean of its corner normals.
-    Corners are gathered block by block, so no (3, L, f) array is ever built; the result
+    Corners are gathered block by block (no (3, L, f) array built here); the result
     goes into ``out`` (3, f) when given, else into a new array of the precision of
     ``positions`` (float32 or float64, :func:`.geometry.working_dtype`; give normals and
-    weights in it too, or numpy widens each block).
+    weights in it too, or numpy widens each block). corner_positions: optional (3, L, f), the
+    caller's ``positions[:, corners]`` when it has gathered them already (then not gathered again).
     """
     f = corners.shape[1]
     out = np.empty((3, f), working_dtype(positions)) if out is None else out
     for block in chunks(f):
         idx = corners[:, block]
-        points, corner_normals = np.take(positions, idx, axis=1), np.take(normals, idx, axis=1)
+        points = np.take(positions, idx, axis=1) if corner_positions is None else corner_positions[:, :, block]
+        corner_normals = np.take(normals, idx, axis=1)
         alpha = normalized_weights(np.take(weights, idx))
         means = None if neighbour_means is None else neighbour_means[:, block]
         solve_faces(points, corner_normals, alpha, w, kappa_range, means, sharpen, out=out[:, block])

@@ -88,7 +88,8 @@ def next_in_faces(values, face_offsets, he=None, step=1):
     Triangles: the values shifted by one corner (a contiguous copy), then the third of them that
     wrap within their triangle fixed (a strided copy): no (k,) index array built (48 MiB at 6
     million corners), and 1.7x faster than three column copies of the (m, 3) view (measured).
-    Other faces gather through the cycles of ``he`` (built once) or of ``face_offsets``.
+    Other faces: the same shift, each face's wrapping corner fixed from ``face_offsets``; ``he``
+    is accepted for the callers' convenience and not needed.
     """
     values = np.asarray(values)
     k = values.size
@@ -102,8 +103,23 @@ def next_in_faces(values, face_offsets, he=None, step=1):
             out[1:] = flat[:-1]
             out[0::3] = flat[2::3]        # corner 3t is preceded by 3t + 2
         return out
-    cycles = he._corner_cycles() if he is not None else corner_cycles(face_offsets)
-    return np.take(values, cycles[1] if step == 1 else cycles[2])
+    # Polygons: the same shifted copy, then each face's last (step 1) or first corner fixed from
+    # the face's other end: two (f,) gathers, no (k,) index array read even when ``he`` holds the
+    # cycles (1.4 ms against 2.4 for the gather through them and 9 to build them, at 983,040
+    # corners, measured).
+    offsets = np.asarray(face_offsets)
+    flat = values.ravel()
+    out = np.empty_like(flat)
+    if k == 0:
+        return out
+    starts, ends = offsets[:-1], offsets[1:] - 1
+    if step == 1:
+        out[:-1] = flat[1:]
+        out[ends] = flat[starts]
+    else:
+        out[1:] = flat[:-1]
+        out[starts] = flat[ends]
+    return out
 
 
 def corner_step(corners, face_offsets, he=None, step=1):
@@ -120,12 +136,13 @@ def face_offsets_of_triangles(n_triangles):
     return np.arange(0, 3 * n_triangles + 1, 3, dtype=np.int64)
 
 
-def check_polygons(corner_verts, face_offsets, n_vertices, *, widen=True):
+def check_polygons(corner_verts, face_offsets, n_vertices, *, widen=True, repeats=True):
     """Validate raw polygon arrays; return them as int64 (``widen=False``: int32 arrays stay int32,
     see :func:`index_array`; the core's own passes take either).
 
     Refuses (MeshError): malformed offsets, out-of-range indices, faces with fewer than
-    3 corners, faces that use a vertex twice.
+    3 corners, faces that use a vertex twice (``repeats=False`` leaves this last check to the
+    caller: :func:`check_repeated_vertices`, or an equivalent of its own).
     """
     if widen:
         corner_verts = np.asarray(corner_verts, dtype=np.int64).ravel()
@@ -140,6 +157,15 @@ def check_polygons(corner_verts, face_offsets, n_vertices, *, widen=True):
         bad = np.flatnonzero((corner_verts < 0) | (corner_verts >= n_vertices))
         faces = np.searchsorted(face_offsets, bad, side="right") - 1
         refuse_if(np.unique(faces), "bad_indices", "faces with vertex indices out of range", "FACE")
+    if repeats:
+        check_repeated_vertices(corner_verts, face_offsets)
+    return corner_verts, face_offsets
+
+
+def check_repeated_vertices(corner_verts, face_offsets):
+    """Refuse (``degenerate_faces``) faces that use a vertex twice; polygons checked otherwise by
+    :func:`check_polygons`."""
+    sizes = np.diff(face_offsets)
     repeated = []
     # Every face has at least 3 corners now, so a third as many faces as corners means triangles
     # only: no sort of the sizes (np.unique) and no face list (2-3 ms at 327,680 triangles).
@@ -158,7 +184,6 @@ def check_polygons(corner_verts, face_offsets, n_vertices, *, widen=True):
         repeated.append(np.flatnonzero(bad) if faces is None else faces[bad])
     refuse_if(np.sort(np.concatenate([np.zeros(0, np.int64), *repeated])), "degenerate_faces",
               "faces that use the same vertex twice", "FACE")  # no faces: nothing repeated, no error
-    return corner_verts, face_offsets
 
 
 def corner_cycles(face_offsets):

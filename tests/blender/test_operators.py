@@ -232,3 +232,23 @@ def points_of_mesh(mesh):
     co = np.empty(3 * len(mesh.vertices), dtype=np.float32)
     mesh.vertices.foreach_get("co", co)
     return co.reshape(-1, 3).astype(np.float64)
+
+
+def test_new_mesh_writes_transposed_and_float64_points_as_given(scene, installed):
+    """new_mesh takes the core's points as they come: a transposed (3, n) block (the simplex points),
+    float64 or float32, contiguous or not; the stored positions are the same float32 values each
+    way (a plausible bug: the columns of a transposed block written in the wrong order)."""
+    mesh_data = installed.blender.mesh_data
+    V, F = icosphere(2)
+    block = np.ascontiguousarray(V.T)                     # (3, n): the layout of the core's points
+    cv, offsets = F.ravel(), np.arange(0, F.size + 1, 3)
+    expected = V.astype(np.float32)
+    for points in (block.T, block.T.astype(np.float32), expected, V, V[::-1][::-1]):
+        np.testing.assert_array_equal(mesh_data.interleaved_float32(points), expected.ravel())
+        mesh = mesh_data.new_mesh("Written", points, cv, offsets)
+        try:
+            np.testing.assert_array_equal(points_of_mesh(mesh).astype(np.float32), expected)
+        finally:
+            bpy.data.meshes.remove(mesh)
+    contiguous = expected.copy()
+    assert np.shares_memory(mesh_data.interleaved_float32(contiguous), contiguous)   # no copy needed: none made

@@ -424,3 +424,98 @@ def test_topology_corner_table_gives_the_same_maps(name):
     for field in ("corner_source", "corner_edge", "edges"):
         np.testing.assert_array_equal(getattr(fast, field), getattr(da.triangle_elements(
             back_plain.topology, simplex.mesh.edges, simplex.corner_edge), field), err_msg=field)
+
+
+@pytest.mark.parametrize("name", ["closed", "closed_loose"])
+def test_closed_maps_agree_with_the_general_pass(name):
+    """A closed mesh whose edges all have two faces takes the one-scatter maps (both directions);
+    the same mesh with one loose edge appended takes the general pass (corner pairs, cycles):
+    both give the same maps, the loose edge only dropped (a plausible bug: the left and right
+    triangle of an edge swapped, or corner edges shifted the wrong way round a face)."""
+    def unjoined_pair(edges, corner_verts):
+        """Two used vertices no edge joins: the edge between them is in no face, a loose edge."""
+        joined = set(edges[edges[:, 0] == corner_verts[0], 1]) | set(edges[edges[:, 1] == corner_verts[0], 0])
+        other = next(v for v in corner_verts if v != corner_verts[0] and v not in joined)
+        return [[corner_verts[0], other]]
+
+    mesh, corner_edge = rich_mesh(name)
+    fast = there(mesh, corner_edge)
+    with_loose_edge = PolygonMesh(mesh.points, mesh.corner_verts, mesh.face_offsets,
+                                  np.concatenate([mesh.edges, unjoined_pair(mesh.edges, mesh.corner_verts)]))
+    general = da.convert(with_loose_edge, da.TO_SIMPLEX, corner_edge=corner_edge)
+    assert general.elements.dropped_edges == 1 and fast.elements.dropped_edges == 0
+    for field in ("corner_verts", "edges", "corner_edge", "corner_source", "point_source", "edge_source"):
+        np.testing.assert_array_equal(getattr(fast.elements, field), getattr(general.elements, field), err_msg=field)
+    simplex = fast.mesh
+    fast_back = da.convert(simplex, da.TO_TRIANGLES, corner_edge=fast.corner_edge)
+    loose_edge = PolygonMesh(simplex.points, simplex.corner_verts, simplex.face_offsets,
+                             np.concatenate([simplex.edges, unjoined_pair(simplex.edges, simplex.corner_verts)]),
+                             {k: v for k, v in simplex.attributes.items() if v.domain != "EDGE"})
+    general_back = da.convert(loose_edge, da.TO_TRIANGLES, corner_edge=fast.corner_edge)
+    assert general_back.elements.dropped_edges == 1 and fast_back.elements.dropped_edges == 0
+    for field in ("corner_verts", "edges", "corner_edge", "corner_source", "point_source", "edge_source"):
+        np.testing.assert_array_equal(getattr(fast_back.elements, field), getattr(general_back.elements, field),
+                                      err_msg=field)
+    assert_edges_consistent(fast_back.elements.corner_verts, fast_back.elements.face_offsets,
+                            fast_back.elements.edges, fast_back.elements.corner_edge)
+
+
+@pytest.mark.parametrize("values", [np.ones(40, dtype=bool), np.zeros(40, dtype=bool),
+                                    np.full(40, 7, dtype=np.int32), np.arange(40, dtype=np.int32) % 3 == 0,
+                                    np.arange(40, dtype=np.int32) % 5])
+def test_gathered_majority_is_the_majority_of_the_gather(values):
+    """The shortcut for constant values (no gather) gives what the gather and count give."""
+    rng = np.random.default_rng(3)
+    index = rng.integers(0, values.size, 120)
+    offsets = np.concatenate([[0], np.sort(rng.choice(np.arange(1, 120), 29, replace=False)), [120]])
+    expected = da.segment_majority(np.take(values, index), offsets)
+    got = da.gathered_majority(values, index, offsets)
+    assert got.dtype == expected.dtype
+    np.testing.assert_array_equal(got, expected)
+
+
+def test_constant_domain_bound_values_round_trip_and_stay_derived():
+    """All-flat shading and one material (the usual case, the shortcut): the simplex mesh's own
+    values are the constant, the exact ones ride as ``simplex:X``, and the way back restores them
+    and drops the derived names again (no accumulation)."""
+    V, F = icosphere(2)
+    mesh = PolygonMesh(V, F.ravel(), face_offsets_of_triangles(len(F)), attributes={
+        "sharp_face": Attribute("FACE", "BOOLEAN", np.ones(len(F), dtype=bool)),
+        "material_index": Attribute("FACE", "INT", np.full(len(F), 2, dtype=np.int32))})
+    simplex = da.convert(mesh, da.TO_SIMPLEX)
+    faces = simplex.mesh.domain_size("FACE")
+    np.testing.assert_array_equal(simplex.mesh.attributes["sharp_face"].values, np.ones(faces, dtype=bool))
+    np.testing.assert_array_equal(simplex.mesh.attributes["material_index"].values, np.full(faces, 2))
+    again = back(simplex)
+    assert_same_attributes(again.mesh.attributes, mesh.attributes)
+
+
+@pytest.mark.parametrize("corruption", ["two corners swapped", "an edge listed twice", "an edge reversed"])
+def test_closed_way_back_refuses_corner_edges_that_disagree_with_the_faces(corruption):
+    """The closed simplex path reads the caller's edges and corner edges nowhere but in the maps:
+    a table that does not join each corner to the next is refused, not turned into edges no face
+    has. An edge listed the other way round is the same edge: accepted, same result."""
+    V, F = icosphere(2)
+    forward = da.convert(PolygonMesh(V, F.ravel(), face_offsets_of_triangles(len(F))), da.TO_SIMPLEX)
+    simplex, corner_edge = forward.mesh, np.asarray(forward.corner_edge)
+    reference = da.convert(simplex, da.TO_TRIANGLES, corner_edge=corner_edge)
+    edges = np.array(simplex.edges)
+    if corruption == "two corners swapped":
+        corner_edge = corner_edge.copy()
+        corner_edge[[0, 1]] = corner_edge[[1, 0]]
+    elif corruption == "an edge listed twice":
+        edges[5] = edges[9]               # edge 5's corners now name an edge that is not theirs
+    else:
+        edges[5] = edges[5, ::-1]
+    changed = PolygonMesh(simplex.points, simplex.corner_verts, simplex.face_offsets, edges,
+                          {k: v for k, v in simplex.attributes.items() if v.domain != "EDGE"})
+    if corruption == "an edge reversed":
+        back = da.convert(changed, da.TO_TRIANGLES, corner_edge=corner_edge)
+        for field in ("corner_verts", "corner_edge"):
+            np.testing.assert_array_equal(getattr(back.elements, field), getattr(reference.elements, field))
+        flipped = np.flatnonzero((back.elements.edges != reference.elements.edges).any(axis=1))
+        assert flipped.tolist() == [5]    # the dual edge follows its edge's direction, nothing else moves
+        np.testing.assert_array_equal(back.elements.edges[5], reference.elements.edges[5, ::-1])
+        return
+    with pytest.raises(da.MeshError, match="corner edges disagree with the corners' vertices"):
+        da.convert(changed, da.TO_TRIANGLES, corner_edge=corner_edge)

@@ -14,11 +14,23 @@ import numpy as np
 import pytest
 
 from simplex_dual.core import DualTopology, to_simplex, to_triangles
-from simplex_dual.core.dual_geometry import simplex_normals_and_radii
+from simplex_dual.core.dual_geometry import (
+    face_centroids,
+    face_groups,
+    neighbour_means,
+    simplex_normals_and_radii,
+    triangle_sums,
+)
 from simplex_dual.core.generators import icosphere, open_cap, torus_grid
-from simplex_dual.core.geometry import global_frame, local_frame, vertex_normals
+from simplex_dual.core.geometry import gather, global_frame, local_frame, vertex_normals
 from simplex_dual.core.simplex_geometry import simplex_attribute_values
-from simplex_dual.core.tangent_planes import KAPPA_MAX, KAPPA_MIN, normalized_weights, solve_faces
+from simplex_dual.core.tangent_planes import (
+    KAPPA_MAX,
+    KAPPA_MIN,
+    normalized_weights,
+    solve_faces,
+    tangent_plane_points,
+)
 
 TOLERANCE = 1e-6   # of the bounding-box diagonal (issue 13)
 METHODS = ("tangent_planes", "center_of_mass")
@@ -213,3 +225,24 @@ def test_degenerate_triangles_stay_finite_and_close_in_float32(mesh):
             back = to_triangles(P64, exact.corner_verts, exact.face_offsets, exact.lead_face, method).vertices
             fast_back = to_triangles(P32, exact.corner_verts, exact.face_offsets, exact.lead_face, method).vertices
             assert np.abs(fast_back - back).max() <= TOLERANCE * scale
+
+
+def test_corner_positions_kept_for_the_solve_give_the_gathered_results():
+    """triangulation_points keeps the float32 corner positions it gathered for the centroids and
+    hands them to the solve: the same centroids as face_centroids, the same points as gathering."""
+    V, F = MESHES["noisy"]
+    sm = to_simplex(V, F)
+    topology = DualTopology.from_simplex(sm.corner_verts, sm.face_offsets, len(sm.points), sm.lead_face)
+    Pt = local_frame(sm.points.astype(np.float32))[2]
+    groups = face_groups(topology, np.arange(topology.n_vertices))
+    centroid = face_centroids(Pt, topology, groups)
+    normals, radii = simplex_normals_and_radii(Pt, topology)
+    sums = triangle_sums(centroid, topology)
+    for faces, corners in groups:
+        kept = gather(Pt, corners)
+        np.testing.assert_array_equal(kept.mean(axis=1), centroid[:, faces])
+        means = neighbour_means(centroid, sums, faces, corners)
+        gathered = tangent_plane_points(Pt, normals, radii ** 2, corners, neighbour_means=means)
+        given = tangent_plane_points(Pt, normals, radii ** 2, corners, neighbour_means=means, corner_positions=kept)
+        assert given.dtype == np.float32
+        np.testing.assert_array_equal(given, gathered)
