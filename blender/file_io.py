@@ -39,18 +39,8 @@ from ..core.mesh_files import FileError, check_mesh, read_mesh
 from ..core.mesh_files import write_mesh as write_mesh_file
 from ..core.repair import not_repaired
 from ..core.repair import repair as repair_mesh
-from .attributes import (
-    color_flags,
-    read_attributes,
-    read_shape_keys,
-    read_vertex_groups,
-    set_color_flags,
-    set_uv_flags,
-    uv_flags,
-    write_attributes,
-    write_shape_keys,
-    write_vertex_groups,
-)
+from . import attributes as blender_attributes
+from .attributes import read_attributes, set_color_flags, write_attributes
 from .mesh_data import mesh_edges, mesh_points, mesh_polygons, new_mesh, triangulated_polygons
 
 FORMATS = (".ply", ".obj", ".stl", ".blend")
@@ -283,8 +273,8 @@ def repaired_mesh(mesh, name):
     nothing: no notes, or only what no repair can change (a non-orientable component).
     """
     polygon_mesh = polygon_mesh_of(mesh)
-    groups = read_vertex_groups(mesh)
-    shape_keys, _ = read_shape_keys(mesh)
+    groups = blender_attributes.read_vertex_groups(mesh)
+    shape_keys, _ = blender_attributes.read_shape_keys(mesh)
     key_names = list(shape_keys.co) if shape_keys is not None else []
     attributes = dict(polygon_mesh.attributes)
     attributes.update((group, Attribute("POINT", "FLOAT", weights)) for group, weights in groups.items())
@@ -298,10 +288,10 @@ def repaired_mesh(mesh, name):
     result = new_mesh(name, repaired.points, repaired.corner_verts, repaired.face_offsets)
     try:
         refused = write_attributes(result, repaired.attributes)  # Blender's own types, BYTE_COLOR included
-        refused += write_vertex_groups(result, list(groups))
-        write_shape_keys(result, shape_keys, co)
-        set_uv_flags(result, *uv_flags(mesh))
-        set_color_flags(result, *color_flags(mesh))
+        refused += blender_attributes.write_vertex_groups(result, list(groups))
+        blender_attributes.write_shape_keys(result, shape_keys, co)
+        blender_attributes.set_uv_flags(result, *blender_attributes.uv_flags(mesh))
+        set_color_flags(result, *blender_attributes.color_flags(mesh))
         for key in mesh.keys():
             result[key] = mesh[key]
         for material in mesh.materials:

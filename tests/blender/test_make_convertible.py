@@ -10,7 +10,7 @@ import pytest
 from simplex_dual.core.generators import icosphere, mobius_band
 
 bpy = pytest.importorskip("bpy")
-from scene_helpers import positions  # noqa: E402  (after bpy is known to import)
+from scene_helpers import mesh_object, positions, select_only  # noqa: E402  (after bpy is known to import)
 
 
 def bowtie_spheres():
@@ -26,12 +26,8 @@ def bowtie_spheres():
 
 def test_make_convertible_repairs_a_refused_mesh_so_it_converts(scene):
     V, F = bowtie_spheres()
-    mesh = bpy.data.meshes.new("Bowtie")
-    mesh.from_pydata(V.tolist(), [], F.tolist())
-    obj = bpy.data.objects.new("Bowtie", mesh)
-    scene.collection.objects.link(obj)
-    bpy.context.view_layer.objects.active = obj
-    obj.select_set(True)
+    obj = mesh_object("Bowtie", V, F)
+    select_only(obj)
     with pytest.raises(RuntimeError, match="shared by more than two faces"):   # refused as it is
         bpy.ops.object.to_simplex_mesh()
     assert bpy.ops.object.simplex_dual_make_convertible() == {"FINISHED"}
@@ -49,10 +45,8 @@ def test_make_convertible_keeps_vertex_groups_shape_keys_colors_and_properties(s
     """The repair follows the vertices: the split vertex's copy gets its weights and key positions."""
     V, F = bowtie_spheres()
     shared = int(np.argmax(V[: len(V) // 2, 2]))
-    mesh = bpy.data.meshes.new("Rigged")
-    mesh.from_pydata(V.tolist(), [], F.tolist())
-    obj = bpy.data.objects.new("Rigged", mesh)
-    scene.collection.objects.link(obj)
+    obj = mesh_object("Rigged", V, F)
+    mesh = obj.data
     weights = np.linspace(0.05, 1.0, len(V))
     group = obj.vertex_groups.new(name="Spine")
     for index, weight in enumerate(weights):   # a test's own set-up; the code under test reads in bulk
@@ -66,8 +60,7 @@ def test_make_convertible_keeps_vertex_groups_shape_keys_colors_and_properties(s
     rgba = (np.arange(4 * len(V)) % 251).astype(np.float32) / 255
     colors.data.foreach_set("color_srgb", rgba)
     mesh["studio_note"] = "keep me"
-    bpy.context.view_layer.objects.active = obj
-    obj.select_set(True)
+    select_only(obj)
     assert bpy.ops.object.simplex_dual_make_convertible() == {"FINISHED"}
     repaired = obj.data
     assert repaired is not mesh
@@ -94,12 +87,9 @@ def test_make_convertible_keeps_vertex_groups_shape_keys_colors_and_properties(s
 
 def test_make_convertible_refuses_a_non_orientable_mesh_and_changes_nothing(scene):
     V, F = mobius_band()
-    mesh = bpy.data.meshes.new("Band")
-    mesh.from_pydata(V.tolist(), [], F.tolist())
-    obj = bpy.data.objects.new("Band", mesh)
-    scene.collection.objects.link(obj)
-    bpy.context.view_layer.objects.active = obj
-    obj.select_set(True)
+    obj = mesh_object("Band", V, F)
+    mesh = obj.data
+    select_only(obj)
     with pytest.raises(RuntimeError, match="cannot be made convertible: its surface is not orientable"):
         bpy.ops.object.simplex_dual_make_convertible()
     assert obj.data is mesh and len(mesh.polygons) == len(F)
