@@ -7,6 +7,7 @@ command line's error paths, and the surviving mutants, for docs/mutation.md.
     python tools/mutate.py                       # both suites, into build/mutation/
     python tools/mutate.py --suite core --only core/tangent_planes.py core/geometry.py
     python tools/mutate.py --suite cli --report  # summarise a finished run again
+    python tools/mutate.py --suite core --keep --tests tests/core/test_x.py --mutants NAME...  # after a new test
 
 Why a staging copy: mutmut 3 names a mutant after its file's module path, and the package
 is imported as ``simplex_dual`` (tests/conftest.py links the source tree under that name).
@@ -16,8 +17,9 @@ tree is never touched, and other people's runs are not disturbed.
 
 Suites (tools/mutation/SUITE.cfg is mutmut's setup.cfg for each):
 
-* ``core``: every core/*.py against tests/core, with Blender's modules blocked
-  (SIMPLEX_DUAL_NO_BPY=1, as ``make test-core``);
+* ``core``: every core/*.py but nearest.py and refine.py against tests/core, with Blender's
+  modules blocked (SIMPLEX_DUAL_NO_BPY=1, as ``make test-core``);
+* ``nearest``, ``refine``: core/nearest.py and core/refine.py against their own (slower) tests;
 * ``cli``: batch/cli.py's error paths (argument checks, planning, refusals, ``main``'s
   handlers: CLI_ERROR_PATHS) against tests/batch/test_cli.py, test_fault_injection.py and
   test_strict_input.py, in-process.
@@ -48,6 +50,8 @@ CLI_ERROR_PATHS = ("main", "about", "check_inputs", "refuse_input_targets", "che
 SUITES = {"core": {"env": {"SIMPLEX_DUAL_NO_BPY": "1"}, "mutants": ()},
           # The local nearest-point search against its own tests (left out of core: they take 3 s).
           "nearest": {"env": {"SIMPLEX_DUAL_NO_BPY": "1"}, "mutants": ()},
+          # The refined inverse against its own tests (left out of core: they take 9 s).
+          "refine": {"env": {"SIMPLEX_DUAL_NO_BPY": "1"}, "mutants": ()},
           "cli": {"env": {}, "mutants": tuple(f"simplex_dual.batch.cli.x_{name}__mutmut_*" for name in CLI_ERROR_PATHS)
                   + ("simplex_dual.batch.cli.xǁParserǁerror__mutmut_*",)}}
 SKIPPED = {".git", ".venv", ".venv-min", "build", "dist", "out", "docs", "benchmarks", "mutants",
@@ -67,8 +71,8 @@ def stage(work, suite, only):
         files = "\n".join(f"    src/simplex_dual/{path}" for path in only)
         lines, out, skipping = config.splitlines(), [], False
         for line in lines:
-            if line.startswith("only_mutate"):
-                out += ["only_mutate =", files]
+            if line.startswith(("only_mutate", "do_not_mutate")):   # --only names exactly what is mutated
+                out += ["only_mutate =", files] if line.startswith("only_mutate") else []
                 skipping = True
                 continue
             if skipping and line.startswith(" "):
@@ -77,16 +81,36 @@ def stage(work, suite, only):
             out.append(line)
         config = "\n".join(out) + "\n"
     (target / "setup.cfg").write_text(config)
+    (target / "staged.json").write_text(json.dumps(tree_state()))
     return target
 
 
-def refresh_tests(target):
+def tree_state():
+    """{commit, dirty, time} of the working tree now: what a staging copy holds (the report names it)."""
+    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True,
+                            text=True).stdout.strip()
+    dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain"], capture_output=True,
+                           text=True).stdout.strip()
+    return {"commit": commit, "dirty": bool(dirty), "time": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
+
+
+def refresh_tests(target, files=None):
     """Copy the working tree's tests over the staged ones (mutmut's mutants/ keeps the mutated sources),
-    and drop mutmut's record of which tests reach which function, so that new tests count."""
+    and drop mutmut's record of which tests reach which function, so that new tests count.
+
+    files: only these test files (paths from the root), e.g. the ones just written: other tests
+    in the working tree may already need source newer than the staged copy."""
     (target / "mutants" / "mutmut-stats.json").unlink(missing_ok=True)
-    for folder in (target / "src" / "simplex_dual" / "tests", target / "mutants" / "src" / "simplex_dual" / "tests"):
-        shutil.copytree(ROOT / "tests", folder, dirs_exist_ok=True,
-                        ignore=lambda folder, names: [n for n in names if n in SKIPPED])
+    staged = target / "staged.json"
+    state = json.loads(staged.read_text()) if staged.exists() else {}
+    state["tests"] = tree_state()["time"]
+    staged.write_text(json.dumps(state))
+    for folder in (target / "src" / "simplex_dual", target / "mutants" / "src" / "simplex_dual"):
+        if files is None:
+            shutil.copytree(ROOT / "tests", folder / "tests", dirs_exist_ok=True,
+                            ignore=lambda folder, names: [n for n in names if n in SKIPPED])
+        for name in files or ():
+            shutil.copy2(ROOT / name, folder / name)
 
 
 def mutmut_command():
@@ -149,12 +173,13 @@ def report(target, suite, seconds=None):
         rows.append((path, count))
         survivors += [(path, name, code) for name, code in codes.items() if code not in KILLED]
     score = 100.0 * totals["killed"] / max(totals["total"], 1)
-    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True,
-                            text=True).stdout.strip()
-    dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain"], capture_output=True,
-                           text=True).stdout.strip()
+    staged = target / "staged.json"
+    state = json.loads(staged.read_text()) if staged.exists() else {}
+    tree = (f"staged from {state['commit']}{' with uncommitted changes' if state['dirty'] else ''} at {state['time']}"
+            if "commit" in state else "staging time unknown")
+    tree += f", tests as of {state['tests']}" if "tests" in state else ""
     lines = [f"# mutmut, suite {suite}: {score:.1f} % killed ({totals['killed']} of {totals['total']})", "",
-             f"Tree: {commit}{' with uncommitted changes' if dirty else ''}, {time.strftime('%Y-%m-%d %H:%M')}"
+             f"Tree: {tree}; reported {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}"
              + (f", {seconds / 60:.0f} min" if seconds else ""), "",
              "| file | mutants | killed | survived | no tests | other | score |", "|---|---|---|---|---|---|---|"]
     for path, c in rows:
@@ -182,6 +207,8 @@ def main(argv=None):
                         help="run these mutants only (mutmut names, * wildcards), e.g. after adding a test")
     parser.add_argument("--keep", action="store_true",
                         help="reuse the staged tree and mutmut's results (with --mutants: rerun survivors only)")
+    parser.add_argument("--tests", nargs="+", metavar="FILE",
+                        help="with --keep: refresh only these test files (others may need newer source)")
     parser.add_argument("--report", action="store_true", help="summarise the last run again, run nothing")
     args = parser.parse_args(argv)
     for suite in SUITES if args.suite == "all" else [args.suite]:
@@ -189,7 +216,7 @@ def main(argv=None):
         seconds = None
         if not args.report:
             if args.keep and (target / "mutants").is_dir():
-                refresh_tests(target)
+                refresh_tests(target, args.tests)
             else:
                 target = stage(args.work.resolve(), suite, args.only)
             seconds = run(target, suite, args.mutants)
