@@ -418,10 +418,13 @@ def parse_ply(data):
 
 
 class TruncatedError(Exception):
-    """The data ends inside record ``index`` of the element being read."""
+    """The data ends inside record ``index`` of the element being read.
 
-    def __init__(self, index):
-        self.index = index
+    ``start``: where that record begins, when it begins inside the data (then it either runs
+    past the end or holds an invalid list length, which the reader names instead)."""
+
+    def __init__(self, index, start=None):
+        self.index, self.start = index, start
 
 
 def truncated_error(elements, element, index):
@@ -437,7 +440,8 @@ def walk_records(n, size, step):
     R + 1 where that record is invalid or runs past the data. Record 0 starts at 0.
     Chains of 2**k records are composed k = 0, 1, … so that the starts come out in
     order after log2(n) gathers over the R + 2 positions, without a per-record loop.
-    Raises TruncatedError(i) when record i starts at or past the end.
+    Raises TruncatedError(i) when record i starts at the end, TruncatedError(i, start) when
+    record i starts inside the data but runs past it or is invalid.
     """
     R = int(size)
     index_type = np.int32 if R + 2 < 2 ** 31 else np.int64
@@ -451,13 +455,13 @@ def walk_records(n, size, step):
         starts = np.concatenate([starts, jump[starts]])
         if starts.size < n:
             jump = jump[jump]
-    if starts.size < n:
-        raise TruncatedError(int(np.argmax(starts >= R)))
-    starts = starts[:n].astype(np.int64)
-    past = np.flatnonzero(starts >= R)
-    if past.size:
-        raise TruncatedError(int(past[0]))
-    return starts
+    past = np.flatnonzero(starts[:n] >= R)
+    if past.size or starts.size < n:
+        i = int(past[0]) if past.size else int(np.argmax(starts >= R))
+        if i and starts[i] > R:   # record i - 1 ran past the data, or its length is invalid
+            raise TruncatedError(i - 1, int(starts[i - 1]))
+        raise TruncatedError(i)
+    return starts[:n].astype(np.int64)
 
 
 # binary
@@ -544,13 +548,28 @@ def gather_values(region, positions, dt):
     return out
 
 
+def refuse_negative_length(region, q, index, element, dtypes):
+    """FileError when record ``index``, starting at byte ``q`` of ``region``, holds a negative list length."""
+    for (dt, cdt), p in zip(dtypes, element.properties):   # one record: a loop over its properties
+        if not p.is_list:
+            q += dt.itemsize
+            continue
+        if q + cdt.itemsize > region.size:
+            return
+        count = int(region[q:q + cdt.itemsize].view(cdt)[0])
+        if count < 0:
+            raise bad_file(f"{element.name} {index} has a negative {p.name} length")
+        q += cdt.itemsize + count * dt.itemsize
+
+
 def binary_variable_element(buffer, start, element, dtypes):
     """An element whose list lengths vary: record starts by :func:`walk_records`, then gathers."""
     region = buffer[start:]
     R = region.size
     smallest = sum(cdt.itemsize if p.is_list else dt.itemsize for (dt, cdt), p in zip(dtypes, element.properties))
-    if element.count * smallest > R:  # not even the list lengths fit: never walk past the data
-        raise TruncatedError(R // smallest)
+    # Records start at least ``smallest`` bytes apart, so the data ends within the first R // smallest + 2
+    # of them: walk no more (a huge declared count allocates nothing) and name the record it ends in.
+    n = min(element.count, R // smallest + 2)
 
     def step(q):
         q = q.copy()
@@ -563,10 +582,15 @@ def binary_variable_element(buffer, start, element, dtypes):
             np.minimum(q, R + 1, out=q)
         return q
 
-    starts = walk_records(element.count, R, step)
-    end = step(starts[-1:])[0]
-    if end > R:
-        raise TruncatedError(element.count - 1)
+    try:
+        starts = walk_records(n, R, step)
+        end = step(starts[-1:])[0]
+        if end > R or n < element.count:
+            raise TruncatedError(n - 1, int(starts[-1]))
+    except TruncatedError as error:
+        if error.start is not None:
+            refuse_negative_length(region, error.start, error.index, element, dtypes)
+        raise
     values, q = {}, starts
     for (dt, cdt), p in zip(dtypes, element.properties):
         if p.is_list:
@@ -635,6 +659,21 @@ def ascii_values(values, tokens, p, dtype):
     return picked.astype(dtype)
 
 
+def refuse_bad_length(region, q, start, props):
+    """IntegerError when the record at value ``q`` of ``region`` (= values[start:]) holds a list length
+    that is not a whole number in its type's range."""
+    for p in props:   # one record: a loop over its properties
+        if not p.is_list:
+            q += 1
+            continue
+        if q >= region.size:
+            return
+        count = region[q]
+        if not exact_integers(np.array([count]), p.count_dtype)[0] or count < 0:
+            raise IntegerError(start + q, p.name, p.count_dtype)
+        q += 1 + int(count)
+
+
 def ascii_element(values, start, element):
     """(values per property, end token) of one ASCII element starting at token ``start``."""
     props, n, T = element.properties, element.count, values.size
@@ -680,8 +719,7 @@ def ascii_element(values, start, element):
         return out, start + n * width
     region = values[start:]
     R = region.size
-    if n * len(props) > R:  # every property takes at least one value
-        raise TruncatedError(R // len(props))
+    declared, n = n, min(n, R // len(props) + 2)   # every property takes a value: as in binary_variable_element
 
     def step(q):
         q = q.copy()
@@ -696,10 +734,15 @@ def ascii_element(values, start, element):
             np.minimum(q, R + 1, out=q)
         return q
 
-    starts = walk_records(n, R, step)
-    end = int(step(starts[-1:])[0])
-    if end > R:
-        raise TruncatedError(n - 1)
+    try:
+        starts = walk_records(n, R, step)
+        end = int(step(starts[-1:])[0])
+        if end > R or n < declared:
+            raise TruncatedError(n - 1, int(starts[-1]))
+    except TruncatedError as error:
+        if error.start is not None:
+            refuse_bad_length(region, error.start, start, props)
+        raise
     out, q = {}, starts + start
     for p in props:
         if p.is_list:
@@ -825,6 +868,7 @@ def parse_obj(data):
     continued = continued[text[continued + 1] == 10]
     text[continued] = 32
     text[continued + 1] = 32
+    text[-1] = 10   # the newline appended above ends the last line even when a "\" before it joined nothing
     newline = np.flatnonzero(text == 10)
     line_start = np.concatenate([[0], newline[:-1] + 1])
     hashes = np.flatnonzero(text == 35)                               # comments run to the end of the line
@@ -1103,13 +1147,6 @@ def write_mesh(path, mesh, *, file_format_=None, comments=()):
 def write_array(stream, array):
     """Write an array's bytes without a copy."""
     stream.write(np.ascontiguousarray(array).view(np.uint8).data)
-
-
-def srgb_bytes(linear):
-    """uint8 sRGB of linear colors (n, 4) in [0, 1]; alpha stays linear, as in Blender."""
-    c = np.clip(np.asarray(linear, dtype=np.float64), 0.0, 1.0)
-    rgb = np.where(c[:, :3] <= 0.0031308, 12.92 * c[:, :3], 1.055 * c[:, :3] ** (1 / 2.4) - 0.055)
-    return np.rint(np.concatenate([rgb, c[:, 3:4]], axis=1) * 255).astype(np.uint8)
 
 
 SUFFIXES = {"FLOAT2": ("_x", "_y"), "INT16_2D": ("_x", "_y"), "INT32_2D": ("_x", "_y"),

@@ -246,8 +246,6 @@ def test_binary_ply_truncations_name_the_record_where_the_data_ends():
          "1 bytes follow the last element the header declares (3 vertices)")
 
 
-@pytest.mark.xfail(strict=True, reason="the pre-checks of binary_variable_element and ascii_element name "
-                                       "R // smallest, not the record where the data ends (bug reported)")
 def test_a_huge_declared_face_count_names_the_record_where_the_data_ends():
     said(mixed_faces_ply([[0, 1, 2], [0, 1, 2, 3], [1, 2, 3]], declared=1000), ".ply", "truncated",
          "the file ends inside face 3 of 1000 (the header declares 5 vertices and 1000 faces)", repairable=True)
@@ -642,8 +640,6 @@ def test_ascii_ply_refusals_name_the_line_and_the_record():
          "line 16: face property 'tag' is declared uchar but holds -1.0")
 
 
-@pytest.mark.xfail(strict=True, reason="a bad list length after record 0 is refused as 'truncated' (the record "
-                                       "walk treats it as past the end of the data; bug reported)")
 def test_a_bad_list_length_after_the_first_record_is_named_as_such():
     said(ascii_ply(FIVE, ["3 0 1 4", "4.5 0 3 2 1", "3 2 3 4"]), ".ply", "bad_file",
          "line 16: face property 'vertex_indices' is declared uchar but holds 4.5")
@@ -857,8 +853,6 @@ def test_last_details_of_obj_faces_ply_lists_and_names():
     assert error.domain == "FACE"
 
 
-@pytest.mark.xfail(strict=True, reason="parse_obj: a last line ending in a backslash, without a newline, takes the "
-                                       "newline the parser appends and is dropped with its face (bug reported)")
 def test_a_continuation_at_the_very_end_of_an_obj_file_keeps_its_line():
     assert polygons(parse_mesh(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 \\", ".obj")) == [[0, 1, 2]]
 
