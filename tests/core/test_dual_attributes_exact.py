@@ -358,3 +358,154 @@ def test_dual_elements_arguments_and_refusals():
     back = da.convert(simplex.mesh, da.TO_TRIANGLES, corner_edge=simplex.corner_edge)
     for name in (da.POINT_DUAL, da.FACE_DUAL):
         assert back.mesh.attributes[name].values.dtype == np.int32, name
+
+
+def test_corner_edges_are_matched_by_int64_keys_even_for_int32_input():
+    """int32 vertex ids whose key ``low * n + high`` passes 2**31: still matched exactly; a corner
+    whose edge is missing and sorts after every listed one is refused like any other."""
+    n = 50_001
+    corner_verts, offsets = np.int32([0, 49_999, 50_000]), np.array([0, 3])
+    edges = np.int32([[50_000, 0], [0, 49_999], [49_999, 50_000]])
+    assert da.corner_edges_from(corner_verts, offsets, edges, n).tolist() == [1, 2, 0]
+    with pytest.raises(da.MeshError) as info:
+        da.corner_edges_from(corner_verts, offsets, edges[:2], n)       # the largest key is the missing one
+    assert str(info.value) == "faces whose edges are missing from the edge list (1: 0)"
+    assert da.element_index_type(715_827_882) is np.int32              # 3 n < 2**31: corner arithmetic fits
+    assert da.element_index_type(5, 715_827_883) is np.int64
+    first, last = da.edge_corner_pair(np.int32([0, 2, 2, 1]), 4, np.int32)
+    assert (first.tolist(), last.tolist()) == ([0, 3, 1, -1], [0, 3, 2, -1])
+    assert first.dtype == last.dtype == np.int32
+
+
+def test_two_valued_segments_are_recognised_exactly():
+    assert da.distinct_count_is_two(np.int32([5, 9, 9, 5]), 5, 9)
+    assert da.distinct_count_is_two(np.int32([3, 4]), 3, 4)
+    assert not da.distinct_count_is_two(np.int32([5, 6, 9]), 5, 9)
+    assert not da.distinct_count_is_two(np.int32([-1, 0, 2]), -1, 2)
+
+
+@pytest.mark.parametrize("loose_edges", [1, 2])
+def test_loose_edges_listed_first_are_dropped_both_ways(loose_edges):
+    """Edges in no face, listed before the others: every edge index after them shifts, and both
+    directions must map through the kept edges (the corner edges and EDGE values of the dual)."""
+    loose = [[2, 1], [2, 0]][:loose_edges]
+    source = square()
+    source.edges = np.array(loose + EDGES.tolist())
+    source.attributes["e"] = Attribute("EDGE", "INT", np.arange(5 + loose_edges, dtype=np.int32) + 50)
+    dual = da.convert(source, da.TO_SIMPLEX)
+    plain = da.convert(square(), da.TO_SIMPLEX)
+    assert dual.mesh.edges.tolist() == SIMPLEX_EDGES
+    assert dual.corner_edge.tolist() == plain.corner_edge.tolist()
+    assert values(dual.mesh, "e") == [v + loose_edges for v in values(plain.mesh, "e")]
+    assert dual.notes == ["kept 1 loose vertices as loose points", f"dropped {loose_edges} loose edges"]
+    # the simplex mesh with loose edges (from its loose point 10) before its own
+    simplex = plain.mesh
+    simplex.edges = np.array([[10, 0], [10, 1]][:loose_edges] + SIMPLEX_EDGES)
+    simplex.attributes = {name: a for name, a in simplex.attributes.items() if a.domain != "EDGE"}
+    simplex.attributes["d"] = Attribute("EDGE", "INT", np.arange(13 + loose_edges, dtype=np.int32))
+    back = da.convert(simplex, da.TO_TRIANGLES, corner_edge=plain.corner_edge + loose_edges)
+    reference = da.convert(plain.mesh, da.TO_TRIANGLES, corner_edge=plain.corner_edge)
+    assert back.mesh.edges.tolist() == EDGES.tolist()
+    assert back.corner_edge.tolist() == reference.corner_edge.tolist()
+    assert values(back.mesh, "d") == [loose_edges + e for e in range(5)]
+    assert back.notes == ["kept 1 loose vertices as loose points", f"dropped {loose_edges} loose edges"]
+
+
+def test_recorded_vertex_order_is_used_only_when_it_is_a_permutation():
+    simplex = da.convert(square(), da.TO_SIMPLEX).mesh
+    elements = da.convert(simplex, da.TO_TRIANGLES).elements
+    recorded = {name: simplex.attributes[name] for name in (da.FACE_DUAL, da.POINT_DUAL)}
+    assert da.recorded_point_slots(recorded, elements).tolist() == [0, 1, 3, 4, 2]
+    assert da.recorded_point_slots({da.FACE_DUAL: recorded[da.FACE_DUAL]}, elements) is None   # loose: no record
+    for faces in ([-1, 1, 3, 4], [0, 0, 3, 4]):                         # negative, repeated
+        bad = {**recorded, da.FACE_DUAL: Attribute("FACE", "INT", np.int32(faces))}
+        assert da.recorded_point_slots(bad, elements) is None, faces
+    del simplex.attributes[da.POINT_DUAL]
+    assert da.convert(simplex, da.TO_TRIANGLES).mesh.corner_verts.tolist() == [0, 1, 2, 0, 2, 3]   # canonical
+
+
+def test_identity_pairings_share_the_values_and_closed_loose_points_gather_at_zero():
+    from simplex_dual.core.generators import icosphere
+    V, F = icosphere(0)
+    p = np.arange(12, dtype=np.int32)
+    closed = PolygonMesh(V, F.ravel(), face_offsets_of_triangles(len(F)), attributes={"p": Attribute("POINT", "INT", p)})
+    simplex = da.convert(closed, da.TO_SIMPLEX)
+    assert simplex.mesh.attributes["p"].values is p                   # POINT -> FACE, vertex j is face j
+    g = np.arange(12, dtype=np.float32)
+    simplex.mesh.attributes["g"] = Attribute("FACE", "FLOAT", g)
+    back = da.convert(simplex.mesh, da.TO_TRIANGLES, corner_edge=simplex.corner_edge)
+    assert back.mesh.attributes["g"].values is g                      # FACE -> POINT, face j is vertex j
+    assert back.elements.real_corners.dtype == np.bool_
+    loose = PolygonMesh(np.concatenate([V, [[5.0, 5.0, 5.0]]]), F.ravel(), face_offsets_of_triangles(len(F)))
+    elements = da.convert(loose, da.TO_SIMPLEX).elements
+    assert elements.point_source.tolist() == list(range(20)) + [-1]
+    assert elements.point_gather.tolist() == list(range(20)) + [0]
+    open_back = da.convert(da.convert(square(), da.TO_SIMPLEX).mesh, da.TO_TRIANGLES).elements
+    assert open_back.real_corners.dtype == np.bool_
+
+
+def test_a_majority_name_on_simplex_faces_gets_triangle_values_by_majority():
+    """material_index on a simplex mesh's faces (no stash): the triangulation holds it exactly as
+    simplex:material_index on its vertices, and its own is the majority of each triangle's three."""
+    simplex = da.convert(square(), da.TO_SIMPLEX).mesh
+    simplex.attributes["material_index"] = Attribute("FACE", "INT", np.int32([5, 7, 7, 5]))   # vertices 0, 1, 3, 4
+    back = da.convert(simplex, da.TO_TRIANGLES).mesh
+    assert values(back, "simplex:material_index") == [5, 7, 0, 7, 5]
+    assert values(back, "material_index") == [7, 5]                    # (0, 1, 3): 5 7 7; (0, 3, 4): 5 7 5
+
+
+def test_derived_weights_are_float64_means_rounded_once_and_edits_beyond_1e_6_count():
+    weights = np.float32([0.1, 0.2, 0.0, 0.05, 1.0])
+    dual = da.convert(square(Group=Attribute("POINT", "FLOAT", weights)), da.TO_SIMPLEX, vertex_groups=["Group"])
+    mean = np.float32((np.float64(weights[0]) + np.float64(weights[1]) + np.float64(weights[3])) / 3)
+    assert mean != (weights[0] + weights[1] + weights[3]) / np.float32(3)   # float32 sums round differently
+    assert dual.mesh.attributes["Group"].values[0] == mean
+    # triangle point 1 derives (0.1 + 0.05 + 1) / 3; 3e-6 more is an edit (the tolerance is 1e-6, absolute)
+    simplex = dual.mesh
+    edited = np.array(simplex.attributes["Group"].values)
+    edited[1] += np.float32(3e-6)
+    simplex.attributes = {**simplex.attributes, "Group": Attribute("POINT", "FLOAT", edited)}
+    back = da.convert(simplex, da.TO_TRIANGLES, corner_edge=dual.corner_edge, vertex_groups=dual.vertex_groups,
+                      stashed_groups=dual.stashed_groups)
+    assert values(back.mesh, "Group") == weights.tolist()
+    assert values(back.mesh, "simplex:Group") == edited[:2].tolist() and back.stashed_groups == ["Group"]
+
+
+def test_taken_names_and_stashes_that_are_no_vertex_groups():
+    taken = {"simplex:point_dual_index": Attribute("POINT", "INT", np.int32([1, 2, 0, 3, 4])),
+             "simplex:A": Attribute("POINT", "FLOAT", np.float32([1, 2, 0, 3, 4])),   # a group's stash on points
+             "simplex:B": Attribute("FACE", "INT", np.int32([1, 2]))}                 # an INT stash
+    dual = da.convert(square(**taken), da.TO_SIMPLEX, stashed_groups=["A", "B"])
+    assert dual.notes == ["attribute 'point_dual_index' left out (its name is taken)",
+                          "kept 1 loose vertices as loose points"]
+    assert values(dual.mesh, da.POINT_DUAL) == [0, 1, -1, -1, -1, -1, -1, -1, -1, -1, 2]
+    assert (dual.mesh.attributes["A"].domain, dual.mesh.attributes["B"].domain) == ("FACE", "POINT")
+    assert dual.vertex_groups == [] and dual.stashed_groups == []
+
+
+def test_the_basis_key_is_the_meshs_own_positions_and_refinement_reaches_both_ways():
+    from simplex_dual.core.dual import to_triangles
+    from simplex_dual.core.dual_geometry import CENTER_OF_MASS
+    from simplex_dual.core.refine import refine_simplex, refine_triangulation
+    V, F = open_cap(2, 0.3)
+    single = PolygonMesh(V.astype(np.float32), F.ravel(), face_offsets_of_triangles(len(F)))
+    dual = da.convert(single, da.TO_SIMPLEX, shapes={"Basis": single.points})
+    assert dual.shapes["Basis"].dtype == np.float32                    # not recomputed in float64
+    np.testing.assert_array_equal(dual.shapes["Basis"], dual.mesh.points)
+    mesh = PolygonMesh(V, F.ravel(), face_offsets_of_triangles(len(F)))
+    key = V + np.array([0.0, 0.0, 0.05]) * V[:, :1]
+    simplex = da.convert(mesh, da.TO_SIMPLEX, method=CENTER_OF_MASS, shapes={"Key": key}, refine=1)
+    topology = simplex.elements.topology
+    np.testing.assert_allclose(simplex.shapes["Key"], refine_simplex(key, topology, iterations=1,
+                                                                     method=CENTER_OF_MASS)[0], rtol=0, atol=1e-12)
+    back = da.convert(simplex.mesh, da.TO_TRIANGLES, method=CENTER_OF_MASS, corner_edge=simplex.corner_edge,
+                      shapes={"Key": simplex.shapes["Key"]}, refine=1)
+    P = simplex.shapes["Key"]
+    expected = refine_triangulation(P, back.elements.topology, iterations=1, method=CENTER_OF_MASS)[0]
+    np.testing.assert_allclose(back.shapes["Key"], expected, rtol=0, atol=1e-12)
+    own = to_triangles(simplex.mesh.points, simplex.mesh.corner_verts, simplex.mesh.face_offsets,
+                       method=CENTER_OF_MASS, refine=1).vertices
+    unrefined = to_triangles(simplex.mesh.points, simplex.mesh.corner_verts, simplex.mesh.face_offsets,
+                             method=CENTER_OF_MASS).vertices
+    np.testing.assert_allclose(back.mesh.points, own, rtol=0, atol=1e-12)
+    assert np.abs(own - unrefined).max() > 1e-6                        # the refinement moved them
