@@ -425,7 +425,8 @@ def check_json_target(args, inputs):
 
 def say_repairs(path, notes, quiet=False):
     if notes and not quiet:
-        print(f"{path}: repaired ({'; '.join(notes)})", file=sys.stderr)
+        done = "repaired" if len(not_repaired(notes)) < len(notes) else "not repaired"
+        print(f"{path}: {done} ({'; '.join(notes)})", file=sys.stderr)
 
 
 def cycle_command(args):

@@ -55,7 +55,8 @@ from .mesh_data import mesh_corner_edges, mesh_edges, mesh_points, mesh_polygons
 # The precisions a conversion computes in: Blender holds positions in float32, and the core
 # computes in the precision of the positions it is given. float32 (the operators) halves the
 # bytes of every gather and elementwise pass (0.7-0.85x the core's time at 327,680 triangles) and
-# moves no point by more than 1e-6 of the bounding-box diagonal (tests/core/test_float32_path.py);
+# moves no point by more than 1e-6 of the bounding-box diagonal beyond the float32 rounding of
+# the float64 result itself (ulp(|x|), which storing it in Blender costs anyway; tests/core/test_float32_path.py);
 # float64 (the default: the batch command, whose results docs/results.md prints) is the
 # reference. Refinement computes in float64 either way (its exact Jacobian).
 PRECISIONS = (np.float32, np.float64)

@@ -80,7 +80,8 @@ def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W, corner_e
 
     vertices: (n, 3) float; triangles: (m, 3) int, counter-clockwise, manifold. float32 vertices
     (Blender's) are computed in float32, within 1e-6 of the bounding-box diagonal of the
-    float64 result (tests/core/test_float32_path.py), unless ``refine`` asks for float64.
+    float64 result plus that result's own float32 rounding (ulp(|x|): what storing it in Blender
+    costs anyway; tests/core/test_float32_path.py), unless ``refine`` asks for float64.
     corner_edge: optional (3m,) edge id of every corner, when the caller has them.
     refine: 0 (the paper's single pass) or at most this many iterations of
     :func:`.refine.refine_simplex`, making :func:`to_triangles` (default options) return the

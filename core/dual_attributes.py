@@ -75,7 +75,7 @@ from .dual_topology import DualTopology
 from .errors import MeshError, refuse_if
 from .simplex_geometry import simplex_attribute_values
 from .tangent_planes import DEFAULT_SHARPEN, DEFAULT_W
-from .topology import corner_cycles, face_offsets_of_triangles, index_array, next_in_faces, sorted_edges
+from .topology import corner_cycles, corner_step, face_offsets_of_triangles, index_array, next_in_faces, sorted_edges
 
 TO_SIMPLEX = "to_simplex"
 TO_TRIANGLES = "to_triangles"
@@ -218,9 +218,19 @@ def source_edges_and_corner_edge(corner_verts, face_offsets, n_points, edges, co
     return edges, corner_edge
 
 
-def previous_in_triangle(c):
-    """The corner before ``c`` in its triangle (corners 3i, 3i+1, 3i+2)."""
-    return c - c % 3 + (c % 3 + 2) % 3
+def check_corner_edges(corner_verts, face_offsets, edges, corner_edge):
+    """Refuse (MeshError naming the faces) corner edges that do not join each corner's vertex to the next one's.
+
+    corner_verts (k,), face_offsets (f+1,); edges (e, 2); corner_edge (k,) into them, in range.
+    """
+    start = np.ascontiguousarray(edges[:, 0])[corner_edge]   # fancy indexing: np.take would widen int32 first
+    end = np.ascontiguousarray(edges[:, 1])[corner_edge]
+    following = next_in_faces(corner_verts, face_offsets)
+    joins = ((start == corner_verts) & (end == following)) | ((end == corner_verts) & (start == following))
+    if not joins.all():
+        bad = np.flatnonzero(~joins)
+        faces = np.unique(np.searchsorted(face_offsets, bad, side="right") - 1)
+        refuse_if(faces, "malformed", "faces whose corner edges disagree with the corners' vertices", "FACE")
 
 
 def element_index_type(*sizes):
@@ -368,7 +378,8 @@ def simplex_elements(topology, n_source_points, source_edges=None, source_corner
         c_first, c_last = corner_source[start + 2], corner_source[end - 2]
         dual_corner_edge[start] = E_kept + 2 * rank[c_first]                    # corner(v) -> midpoint(e_out)
         dual_corner_edge[start + 1] = dual_of_edge[corner_edge[c_first]]          # midpoint(e_out) -> t_1
-        dual_corner_edge[end - 1] = E_kept + 2 * rank[previous_in_triangle(c_last)] + 1  # midpoint(e_in) -> corner(v)
+        entering = corner_step(c_last, face_offsets_of_triangles(T), step=-1)     # the corner before c_last
+        dual_corner_edge[end - 1] = E_kept + 2 * rank[entering] + 1               # midpoint(e_in) -> corner(v)
 
     return DualElements(
         direction=TO_SIMPLEX, corner_verts=dual_cv, face_offsets=offsets, edges=edges,
@@ -414,6 +425,10 @@ def triangle_elements(topology, source_edges=None, source_corner_edge=None):
     T, N, S = topology.n_triangles, topology.n_vertices, topology.n_simplex_vertices
     cv, offsets = topology.face_corner_verts, topology.face_offsets
     source_edges, corner_edge = source_edges_and_corner_edge(cv, offsets, S, source_edges, source_corner_edge)
+    if source_corner_edge is not None:
+        # The caller's: a closed simplex topology never reads them (DualTopology.from_simplex's
+        # shortcut), and a wrong table would give Blender edges that no face has. 4-6 ms at 327,680 triangles.
+        check_corner_edges(cv, offsets, source_edges, corner_edge)
     loose_source = loose_of(S, cv) if topology.dropped_vertices else np.empty(0, np.int64)
     L = loose_source.size
     E_source = len(source_edges)
@@ -469,40 +484,30 @@ def closed_triangle_elements(topology, source_edges, corner_edge, loose_source):
     """
     T, N = topology.n_triangles, topology.n_vertices
     cv, offsets = topology.face_corner_verts, topology.face_offsets
-    K, E = cv.size, len(source_edges)
+    E = len(source_edges)
     face_of_corner = np.repeat(np.arange(N, dtype=np.int64), np.diff(offsets))
     known = topology.triangle_corners
     corner_source = (simplex_corners_of_triangles(topology, face_of_corner) if known is None
                      else np.asarray(known, dtype=np.int64).ravel())
     # fancy indexing: np.take would widen int32 corner edges to an int64 copy first (k,)
-    start = np.ascontiguousarray(source_edges[:, 0])[corner_edge]
-    end = np.ascontiguousarray(source_edges[:, 1])[corner_edge]
-    if start.dtype == np.int32 and 2 * topology.n_simplex_vertices >= 2 ** 31:
-        start = start.astype(np.int64)                                 # the sum below must not wrap
-    forward = start == cv
-    # The caller's corner edges are checked nowhere else on this path (the closed topology never
-    # reads them): each corner's edge must join its vertex to the next one (the other end is the
-    # ends' sum less this one), once each way. 6-8 ms at 327,680 triangles; a wrong table would
-    # give Blender edges that no face has.
-    joins = forward | (end == cv)
-    start += end
-    joins &= start == cv + next_in_faces(cv, offsets)
-    del start, end
+    forward = np.ascontiguousarray(source_edges[:, 0])[corner_edge] == cv
     slot = np.add(corner_edge, corner_edge, dtype=np.int32 if 2 * E < 2 ** 31 else np.int64)
     slot += forward
     del forward
+    # Every corner's edge joins its vertex to the next (checked by triangle_elements), and 2E corners
+    # fill the 2E slots only if each edge has one corner each way: an edge listed twice would not.
     once = np.zeros(2 * E, dtype=bool)
-    once[slot] = True                                                  # 2E corners fill 2E slots: a permutation
-    if not (joins.all() and once.all()):
-        raise MeshError("malformed", "corner edges disagree with the corners' vertices", (), "EDGE")
-    del joins, once
+    once[slot] = True
+    if not once.all():   # some slot taken twice: name the faces of the corners that share one
+        shared = np.bincount(slot, minlength=2 * E)[slot] > 1
+        refuse_if(np.unique(face_of_corner[shared]), "malformed",
+                  "faces whose corner edges disagree with the corners' vertices", "FACE")
+    del once
     # zero-filled: an edge table that disagrees with its corners (two on one side) still gives valid indices
     edges = np.zeros((E, 2), dtype=np.int64)
     edges.ravel()[slot] = face_of_corner
     del slot, face_of_corner
-    entering_edge = np.empty(K, dtype=corner_edge.dtype)
-    entering_edge[1:] = corner_edge[:-1]
-    entering_edge[offsets[:-1]] = corner_edge[offsets[1:] - 1]   # a face's first corner: its last one's edge
+    entering_edge = next_in_faces(corner_edge, offsets, step=-1)   # two sequential copies, no corner cycles
     dual_corner_edge = entering_edge[corner_source]
     del entering_edge
     L = loose_source.size

@@ -52,8 +52,9 @@ class DualTopology:
     Index arrays are int64, except (to save memory at the conversions' peak; numpy indexes with
     either): :meth:`from_triangles` keeps int32 triangles as given (no copy) and writes the
     simplex point ids ``face_corner_verts`` and ``neighbours`` in int32 (below 2**31 / 3 points);
-    :meth:`from_simplex` keeps int32 ``face_corner_verts`` as given. Arithmetic on them that can
-    pass 2**31 must widen first.
+    :meth:`from_simplex` keeps int32 ``face_corner_verts`` as given, and then writes
+    ``neighbours`` in int32 too (always on the closed shortcut, on the general pass when the mesh
+    is closed). Arithmetic on them that can pass 2**31 must widen first.
 
     triangles: (T, 3), counter-clockwise, into the N triangulation vertices.
     face_corner_verts, face_offsets: the N simplex faces (CSR, counter-clockwise).
@@ -294,7 +295,7 @@ class DualTopology:
         # half-edge entering corner c_k is the twin of the one leaving c_(k+1) (c_(k+1) follows c_k
         # around p_i), so that vertex is the one after c_(k+1) in its face: one random gather of
         # cv[next_corner] (built in corner order) instead of two through prev_corner.
-        following = np.take(next_in_faces(cv, offsets, he), tri_corners)
+        following = np.take(next_in_faces(cv, offsets), tri_corners)
         across = np.empty_like(following)
         across[:, :2] = following[:, 1:]
         across[:, 2] = following[:, 0]

@@ -48,22 +48,23 @@ class HalfEdges:
         """Whether every face has 3 corners (then the cycles are arithmetic)."""
         return is_all_triangles(self.face_offsets, self.twin.size)
 
-    def _corner_cycles(self):
+    def corner_cycles(self):
+        """(face_of_corner, next_corner, prev_corner), each (k,) int64: built on first use, then kept."""
         if self._cycles is None:
             self._cycles = corner_cycles(self.face_offsets)
         return self._cycles
 
     @property
     def face_of_corner(self):
-        return self._corner_cycles()[0]
+        return self.corner_cycles()[0]
 
     @property
     def next_corner(self):
-        return self._corner_cycles()[1]
+        return self.corner_cycles()[1]
 
     @property
     def prev_corner(self):
-        return self._corner_cycles()[2]
+        return self.corner_cycles()[2]
 
 
 def is_all_triangles(face_offsets, n_corners):
@@ -82,14 +83,13 @@ def index_array(values):
     return values.ravel()
 
 
-def next_in_faces(values, face_offsets, he=None, step=1):
+def next_in_faces(values, face_offsets, step=1):
     """(k,) ``values[next_corner]`` (step 1) or ``values[prev_corner]`` (step -1) for (k,) corner values.
 
     Triangles: the values shifted by one corner (a contiguous copy), then the third of them that
     wrap within their triangle fixed (a strided copy): no (k,) index array built (48 MiB at 6
     million corners), and 1.7x faster than three column copies of the (m, 3) view (measured).
-    Other faces: the same shift, each face's wrapping corner fixed from ``face_offsets``; ``he``
-    is accepted for the callers' convenience and not needed.
+    Other faces: the same shift, each face's wrapping corner fixed from ``face_offsets``.
     """
     values = np.asarray(values)
     k = values.size
@@ -104,8 +104,8 @@ def next_in_faces(values, face_offsets, he=None, step=1):
             out[0::3] = flat[2::3]        # corner 3t is preceded by 3t + 2
         return out
     # Polygons: the same shifted copy, then each face's last (step 1) or first corner fixed from
-    # the face's other end: two (f,) gathers, no (k,) index array read even when ``he`` holds the
-    # cycles (1.4 ms against 2.4 for the gather through them and 9 to build them, at 983,040
+    # the face's other end: two (f,) gathers, no (k,) index array read even when the cycles are
+    # built (1.4 ms against 2.4 for the gather through them and 9 to build them, at 983,040
     # corners, measured).
     offsets = np.asarray(face_offsets)
     flat = values.ravel()
@@ -125,9 +125,13 @@ def next_in_faces(values, face_offsets, he=None, step=1):
 def corner_step(corners, face_offsets, he=None, step=1):
     """The next (step 1) or previous (step -1) corner in its face of each of ``corners`` (any shape)."""
     corners = np.asarray(corners)
-    if he.all_triangles if he is not None else is_all_triangles(face_offsets, face_offsets[-1]):
+    if he is not None:
+        triangles = he.all_triangles
+    else:
+        triangles = is_all_triangles(face_offsets, face_offsets[-1])
+    if triangles:
         return corners - corners % 3 + (corners % 3 + (1 if step == 1 else 2)) % 3
-    cycles = he._corner_cycles() if he is not None else corner_cycles(face_offsets)
+    cycles = he.corner_cycles() if he is not None else corner_cycles(face_offsets)
     return np.take(cycles[1] if step == 1 else cycles[2], corners)
 
 
@@ -440,7 +444,7 @@ def vertex_rings(corner_verts, he, n_vertices):
     valence = np.bincount(corner_verts, minlength=n_vertices)
     offsets = np.zeros(n_vertices + 1, dtype=np.int64)
     np.cumsum(valence, out=offsets[1:])
-    successor = next_in_faces(he.twin, he.face_offsets, he, step=-1)   # twin[prev_corner]
+    successor = next_in_faces(he.twin, he.face_offsets, step=-1)   # twin[prev_corner]
 
     chain_starts = np.flatnonzero(he.twin < 0)
     starts_per_vertex = np.bincount(corner_verts[chain_starts], minlength=n_vertices)

@@ -52,7 +52,8 @@ class ConvertOperator(ConversionOptions):
         depsgraph = context.evaluated_depsgraph_get() if self.use_evaluated else None  # evaluating costs
         convert = CONVERTERS[self.direction]
         # Blender's own float32 positions: computed in float32, within 1e-6 of the diagonal of the
-        # float64 result (blender/conversion.py PRECISIONS); the batch command keeps float64.
+        # float64 result beyond its float32 rounding (blender/conversion.py PRECISIONS); the batch
+        # command keeps float64.
         # Update from Source (operators/update.py) must convert with the same OPERATOR_DTYPE.
         results = []
         try:

@@ -490,7 +490,8 @@ def test_constant_domain_bound_values_round_trip_and_stay_derived():
     assert_same_attributes(again.mesh.attributes, mesh.attributes)
 
 
-@pytest.mark.parametrize("corruption", ["two corners swapped", "an edge listed twice", "an edge reversed"])
+@pytest.mark.parametrize("corruption", ["two corners swapped", "an edge listed twice", "an edge reversed",
+                                        "two corners swapped beside a loose edge"])
 def test_closed_way_back_refuses_corner_edges_that_disagree_with_the_faces(corruption):
     """The closed simplex path reads the caller's edges and corner edges nowhere but in the maps:
     a table that does not join each corner to the next is refused, not turned into edges no face
@@ -500,9 +501,11 @@ def test_closed_way_back_refuses_corner_edges_that_disagree_with_the_faces(corru
     simplex, corner_edge = forward.mesh, np.asarray(forward.corner_edge)
     reference = da.convert(simplex, da.TO_TRIANGLES, corner_edge=corner_edge)
     edges = np.array(simplex.edges)
-    if corruption == "two corners swapped":
+    if corruption.startswith("two corners swapped"):
         corner_edge = corner_edge.copy()
-        corner_edge[[0, 1]] = corner_edge[[1, 0]]
+        corner_edge[[0, 5]] = corner_edge[[5, 0]]
+        if corruption.endswith("loose edge"):   # the general maps (not every edge has two corners)
+            edges = np.concatenate([edges, [[0, 7]]])
     elif corruption == "an edge listed twice":
         edges[5] = edges[9]               # edge 5's corners now name an edge that is not theirs
     else:
@@ -517,5 +520,6 @@ def test_closed_way_back_refuses_corner_edges_that_disagree_with_the_faces(corru
         assert flipped.tolist() == [5]    # the dual edge follows its edge's direction, nothing else moves
         np.testing.assert_array_equal(back.elements.edges[5], reference.elements.edges[5, ::-1])
         return
-    with pytest.raises(da.MeshError, match="corner edges disagree with the corners' vertices"):
+    with pytest.raises(da.MeshError, match="faces whose corner edges disagree with the corners' vertices") as info:
         da.convert(changed, da.TO_TRIANGLES, corner_edge=corner_edge)
+    assert info.value.domain == "FACE" and len(info.value.indices) > 0

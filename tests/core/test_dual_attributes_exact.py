@@ -404,7 +404,8 @@ def test_loose_edges_listed_first_are_dropped_both_ways(loose_edges):
     simplex.attributes = {name: a for name, a in simplex.attributes.items() if a.domain != "EDGE"}
     simplex.attributes["d"] = Attribute("EDGE", "INT", np.arange(13 + loose_edges, dtype=np.int32))
     back = da.convert(simplex, da.TO_TRIANGLES, corner_edge=plain.corner_edge + loose_edges)
-    reference = da.convert(plain.mesh, da.TO_TRIANGLES, corner_edge=plain.corner_edge)
+    fresh = da.convert(square(), da.TO_SIMPLEX)   # plain.mesh's edges were just replaced: its own corner edges no longer fit
+    reference = da.convert(fresh.mesh, da.TO_TRIANGLES, corner_edge=fresh.corner_edge)
     assert back.mesh.edges.tolist() == EDGES.tolist()
     assert back.corner_edge.tolist() == reference.corner_edge.tolist()
     assert values(back.mesh, "d") == [loose_edges + e for e in range(5)]
