@@ -38,9 +38,11 @@ def local_frame(points):
     Undo with :func:`global_frame`.
     """
     local = np.array(points.T, order="C")           # a copy always: it is modified in place below
+    if local.size == 0:                              # no points: nothing to move (min of nothing raises)
+        return np.zeros(3, points.dtype), 1.0, local
     low, high = local.min(axis=1).astype(np.float64), local.max(axis=1).astype(np.float64)
     origin = (0.5 * (low + high)).astype(points.dtype)
-    extent = float((high - low).max()) if local.size else 0.0
+    extent = float((high - low).max())
     scale = 2.0 ** np.clip(-np.floor(np.log2(extent)), -120, 120) if extent > 0 else 1.0   # float32-representable
     local -= origin[:, None]
     local *= local.dtype.type(scale)
