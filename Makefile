@@ -79,7 +79,8 @@ test-min: $(VENV_MIN)/.installed
 
 # Mutation testing (not in CI; docs/mutation.md keeps the score): mutmut over core/ with the
 # core tests and over the command line's error paths with the in-process batch tests, one
-# worker, in a staging copy under build/mutation (tools/mutate.py says why). About 1.5-2 h here (core: about 12,000 mutants at 2.5 per second; refine 9 min, nearest 13, cli 2).
+# worker, in a staging copy under build/mutation (tools/mutate.py says why). About 1.5-2 h here
+# (core: about 12,000 mutants at 2.5 per second; refine 9 min, nearest 13, cli 2).
 .PHONY: mutate
 $(VENV)/.mutation-tools: $(VENV)/.installed requirements-dev.txt
 	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements-dev.txt
