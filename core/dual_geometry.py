@@ -13,7 +13,7 @@ them into the two conversions, and :mod:`.refine` inverts them.
 import numpy as np
 
 from .errors import MeshError, refuse_if
-from .geometry import chunks, cross, gather, global_frame, local_frame, norm, vertex_normals
+from .geometry import chunks, cross, gather, global_frame, norm, vertex_normals, working_frame
 from .tangent_planes import DEFAULT_SHARPEN, DEFAULT_W, tangent_plane_points
 
 TANGENT_PLANES = "tangent_planes"
@@ -50,10 +50,7 @@ def simplex_points(V, topology, method=TANGENT_PLANES, w=DEFAULT_W):
     """
     check_method(method, w)
     V = np.asarray(V)
-    if V.dtype == np.float32:
-        origin, scale, Vt = local_frame(V)
-    else:
-        origin, Vt = None, np.ascontiguousarray(V.T)
+    origin, scale, Vt = working_frame(V)
     P = np.empty((3, topology.n_simplex_vertices), Vt.dtype)
     P[:, topology.corner_vertex] = gather(Vt, topology.boundary_vertices)
     faces = ((topology.triangle_vertex, topology.triangles),
@@ -172,10 +169,7 @@ def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpe
     """
     check_method(method, w)
     P = np.asarray(P)
-    if P.dtype == np.float32:
-        origin, scale, Pt = local_frame(P)
-    else:
-        origin, Pt = None, np.ascontiguousarray(P.T)
+    origin, scale, Pt = working_frame(P)
     interior = topology.interior_vertices
     groups = face_groups(topology, interior)
     every_face = groups if interior.size == topology.n_vertices else None

@@ -49,6 +49,15 @@ def local_frame(points):
     return origin, scale, local
 
 
+def working_frame(points):
+    """(origin or None, scale, (3, n) positions components first) of (n, 3) ``points``, as the point
+    functions compute: float32 in :func:`local_frame`, anything else as float64, unmoved (origin None)."""
+    points = np.asarray(points)
+    if points.dtype == np.float32:
+        return local_frame(points)
+    return None, 1.0, np.ascontiguousarray(points.T, dtype=np.float64)
+
+
 def global_frame(local, origin, scale):
     """Positions (3, f) of :func:`local_frame`'s local ones, in place: local / scale + origin."""
     local *= local.dtype.type(1.0 / scale)             # exact: a power of two
