@@ -259,8 +259,9 @@ def simplex_elements(topology, n_source_points, source_edges=None, source_corner
     K = dual_cv.size
     # no loose vertices: the source numbering is the topology's (caller is arange), no (3T,) copy
     cv_caller = tri.ravel() if not topology.dropped_vertices else np.take(caller, tri.ravel())
+    triangle_offsets = face_offsets_of_triangles(T)   # the source's faces, as CSR
     source_edges, corner_edge = source_edges_and_corner_edge(
-        cv_caller, face_offsets_of_triangles(T), n_source_points, source_edges, source_corner_edge)
+        cv_caller, triangle_offsets, n_source_points, source_edges, source_corner_edge)
     E_source = len(source_edges)
     index_type = element_index_type(K, S + n_source_points, E_source + 2 * B)
 
@@ -291,7 +292,7 @@ def simplex_elements(topology, n_source_points, source_edges=None, source_corner
     # the source's corner edges shifted by one corner within each triangle (a sequential copy),
     # gathered once. 0.6x the time of building the previous corners (a masked add) and
     # gathering through them (3.6 against 5.7 ms at 327,680 triangles, measured).
-    entering_edge = next_in_faces(corner_edge, face_offsets_of_triangles(T), step=-1)[corner_source]
+    entering_edge = next_in_faces(corner_edge, triangle_offsets, step=-1)[corner_source]
     del t
     bv = topology.boundary_vertices
     start, end = offsets[bv], offsets[bv + 1]
@@ -378,7 +379,7 @@ def simplex_elements(topology, n_source_points, source_edges=None, source_corner
         c_first, c_last = corner_source[start + 2], corner_source[end - 2]
         dual_corner_edge[start] = E_kept + 2 * rank[c_first]                    # corner(v) -> midpoint(e_out)
         dual_corner_edge[start + 1] = dual_of_edge[corner_edge[c_first]]          # midpoint(e_out) -> t_1
-        entering = corner_step(c_last, face_offsets_of_triangles(T), step=-1)     # the corner before c_last
+        entering = corner_step(c_last, triangle_offsets, step=-1)                 # the corner before c_last
         dual_corner_edge[end - 1] = E_kept + 2 * rank[entering] + 1               # midpoint(e_in) -> corner(v)
 
     return DualElements(
