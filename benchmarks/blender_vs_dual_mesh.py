@@ -59,15 +59,16 @@ def node_evaluation(obj, tree):
 
 
 def operator_run(obj, operator):
-    """A callable timing one ``operator`` run on ``obj`` alone (the previous result removed first);
+    """A callable timing one ``operator`` run on ``obj`` alone (the previous result and its mesh removed
+    first: orphan meshes piling up would time the allocator's fresh pages, 200 -> 280 ms at 327k);
     returns (callable, list of the result objects, the last one kept)."""
     import time
 
     results = []
 
     def seconds():
-        while results:
-            bpy.data.objects.remove(results.pop())
+        while results:  # the object and its mesh: the node's result is freed after each evaluation too
+            bpy.data.meshes.remove(results.pop().data)
         for other in bpy.context.selected_objects:
             other.select_set(False)
         obj.select_set(True)

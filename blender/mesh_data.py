@@ -2,9 +2,11 @@
 #
 # SPDX-License-Identifier: GPL-3.0-or-later
 
-"""Blender meshes <-> numpy arrays, with foreach_get / foreach_set only."""
+"""Blender meshes <-> numpy arrays, with foreach_get / foreach_set (and Blender's own face offsets array,
+:func:`blender_face_offsets`)."""
 
 import contextlib
+import ctypes
 
 import bpy
 import numpy as np
@@ -35,9 +37,62 @@ def mesh_polygons(mesh, dtype=np.int64):
         mesh.attributes[".corner_vert"].data.foreach_get("value", corner_verts)
     if k == 3 * f:
         return corner_verts.astype(dtype, copy=False), np.arange(0, k + 1, 3, dtype=dtype)
+    offsets = blender_face_offsets(mesh)
+    if offsets is not None:
+        return corner_verts.astype(dtype, copy=False), offsets.astype(dtype)   # a copy: Blender's own memory
     starts = np.empty(f, dtype=np.int32)
     mesh.polygons.foreach_get("loop_start", starts)
     return corner_verts.astype(dtype, copy=False), np.append(starts, k).astype(dtype, copy=False)
+
+
+_FACE_OFFSETS_LAYOUT = []   # [verdict] once probed: whether blender_face_offsets may be used in this Blender
+
+
+def blender_face_offsets(mesh):
+    """Blender's own face offsets of ``mesh`` as a writable (f+1,) int32 numpy view, or None.
+
+    ``polygons.foreach_get`` / ``foreach_set("loop_start")`` go through RNA one face at a time
+    (68 ns per face: 14-16 ms of the 327,680 triangles written by To Triangulation, 7 ms of the
+    simplex mesh's faces, measured), while since Blender 4.0 the offsets are one int array that
+    each ``MeshPolygon`` points into (``as_pointer``; asking for it makes the array the mesh's
+    own, as any RNA write does). The layout is probed once per session on a small mesh of our
+    own, written through the view and read back through RNA; a mesh whose faces are not 4
+    bytes apart or whose last offset is not its corner count is refused too. None: use RNA.
+    The view is valid until the mesh's faces change; copy what is read, write only new meshes.
+    """
+    f = len(mesh.polygons)
+    if f < 2 or not face_offsets_layout_known():
+        return None
+    first = mesh.polygons[0].as_pointer()
+    if mesh.polygons[1].as_pointer() - first != 4:
+        return None
+    view = np.ctypeslib.as_array((ctypes.c_int32 * (f + 1)).from_address(first))
+    return view if view[f] == len(mesh.loops) else None
+
+
+def face_offsets_layout_known():
+    """Whether Blender holds face offsets as :func:`blender_face_offsets` reads them (probed once)."""
+    if not _FACE_OFFSETS_LAYOUT:
+        probe = bpy.data.meshes.new("simplex_dual_probe")
+        try:
+            probe.vertices.add(4)
+            probe.loops.add(7)
+            probe.polygons.add(2)
+            first = probe.polygons[0].as_pointer()
+            verdict = probe.polygons[1].as_pointer() - first == 4
+            if verdict:
+                view = np.ctypeslib.as_array((ctypes.c_int32 * 3).from_address(first))
+                verdict = view[2] == 7
+                if verdict:
+                    view[:2] = (0, 3)
+                    starts, totals = np.empty(2, np.int32), np.empty(2, np.int32)
+                    probe.polygons.foreach_get("loop_start", starts)
+                    probe.polygons.foreach_get("loop_total", totals)
+                    verdict = starts.tolist() == [0, 3] and totals.tolist() == [3, 4]
+        finally:
+            bpy.data.meshes.remove(probe)
+        _FACE_OFFSETS_LAYOUT.append(bool(verdict))
+    return _FACE_OFFSETS_LAYOUT[0]
 
 
 def mesh_corner_edges(mesh, dtype=np.int64):
@@ -90,7 +145,11 @@ def new_mesh(name, points, corner_verts, face_offsets, edges=None, corner_edge=N
         mesh.attributes["position"].data.foreach_set("vector", interleaved_float32(points))
     if corner_verts.size:
         mesh.attributes[".corner_vert"].data.foreach_set("value", np.asarray(corner_verts, dtype=np.int32))
-    mesh.polygons.foreach_set("loop_start", np.asarray(face_offsets[:-1], dtype=np.int32))  # int32 given: no copy
+    offsets = blender_face_offsets(mesh) if face_offsets.size > 1 else None
+    if offsets is not None:
+        offsets[:-1] = face_offsets[:-1]
+    else:
+        mesh.polygons.foreach_set("loop_start", np.asarray(face_offsets[:-1], dtype=np.int32))  # int32 given: no copy
     if edges is None:
         mesh.update(calc_edges=True)
         return mesh

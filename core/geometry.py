@@ -109,8 +109,7 @@ def vertex_normals(Vt, F, n_vertices):
 
     Vt: (3, n) vertex positions; F: (m, 3) triangles.
     Returns (normals (3, n) unit or zero, incident_area (n,)): zero-area triangles add nothing.
-    In the precision of Vt (:func:`working_dtype`): the per-corner terms in it, the sums per
-    vertex in float64 either way (``np.bincount``), the results rounded back to it.
+    In the precision of Vt (:func:`working_dtype`), sums per vertex included.
     """
     dtype = working_dtype(Vt)
     corners = np.ascontiguousarray(F.T, dtype=np.intp)   # (3 corners, m); intp: bincount would copy int32 4 times
@@ -129,15 +128,26 @@ def vertex_normals(Vt, F, n_vertices):
         # At every corner |e_out x e_in| is twice the triangle's area: one norm serves all three.
         for k, (leaving, entering) in enumerate(((e0, e2), (e1, e0), (e2, e1))):
             np.multiply(face_normal, np.arctan2(area, -dot(leaving, entering)), out=weighted[:, k, block])
-    flat = corners.ravel()                                 # one bincount per component over all corners
-    normals = np.empty((3, n_vertices))
-    for c in range(3):
-        normals[c] = np.bincount(flat, weights=weighted[c].ravel(), minlength=n_vertices)
-    # The area of each triangle at its 3 corners, in the buffer of weighted (done with): the same
-    # weights as np.tile(double_area, 3) without another (3m,) array at the conversion's peak.
+    flat = corners.ravel()                                 # one sum per component over all corners
+    # The area of each triangle at its 3 corners goes in the buffer of weighted once its normal
+    # components are summed: the same weights as np.tile(double_area, 3) without another (3m,)
+    # array at the conversion's peak.
     areas = weighted[0].reshape(3, m)
+    if dtype == np.float64:    # np.bincount: float64 sums (the reference path, bit-identical since issue 2)
+        normals = np.empty((3, n_vertices))
+        for c in range(3):
+            normals[c] = np.bincount(flat, weights=weighted[c].ravel(), minlength=n_vertices)
+        areas[:] = double_area
+        return normalize(normals), 0.5 * np.bincount(flat, weights=areas.ravel(), minlength=n_vertices)
+    # float32: summed in float32 by np.add.at (bincount widens every weight to float64 and back:
+    # 0.78x vertex_normals this way at 327,680 triangles, measured). A vertex sums a handful of
+    # terms, so the sums err by a few float32 steps: 1.2e-7 in the normals, 2e-7 relative in the
+    # areas against the float64 sums (within the float32 path's bound, tests/core/test_float32_path.py).
+    normals = np.zeros((3, n_vertices), dtype)
+    for c in range(3):
+        np.add.at(normals[c], flat, weighted[c].ravel())
     areas[:] = double_area
-    incident_area = np.bincount(flat, weights=areas.ravel(), minlength=n_vertices)
-    if dtype == np.float64:
-        return normalize(normals), 0.5 * incident_area
-    return normalize(normals).astype(dtype), (0.5 * incident_area).astype(dtype)
+    incident_area = np.zeros(n_vertices, dtype)
+    np.add.at(incident_area, flat, areas.ravel())
+    incident_area *= dtype.type(0.5)
+    return normalize(normals), incident_area

@@ -29,7 +29,8 @@ class HalfEdges:
     3t + (j + 1) % 3), and the core's own passes use :attr:`all_triangles` and
     :func:`next_in_faces` instead; materialising the three costs 138 MiB at 6 million
     corners (measured at the peak of a 2-million-triangle conversion).
-    twin: (k,) int64, the opposite half-edge's corner, -1 on the boundary.
+    twin: (k,) the opposite half-edge's corner, -1 on the boundary: int64, or int32 when paired
+    from corner edges below 2**30 corners (:func:`twins_from_corner_edges`).
     With ``with_edges``: edges (e, 2) int64 with ``edges[:,0] < edges[:,1]``,
     edge_of_corner (k,) into it and edge_face_count (e,) (1 boundary, 2 interior,
     >2 non-manifold); otherwise these three are None.
@@ -354,6 +355,8 @@ def sorted_edges(corner_verts, face_offsets, n_vertices):
 def twins_from_corner_edges(src, dst, corner_edge, require_manifold=True):
     """(k,) twin of every half-edge src -> dst (k,) given each corner's edge id (k,); -1 if none.
 
+    int32 on the usual path below 2**30 corners (first + last corner of an edge fits), int64 otherwise.
+
     One scatter leaves one corner per edge; every other corner pairs with it, and the
     pair counts when the edge has exactly two corners. Refusals as :func:`half_edges`.
     """
@@ -376,7 +379,9 @@ def twins_from_corner_edges(src, dst, corner_edge, require_manifold=True):
         last[corner_edge] = corner
         gathered = np.take(first, corner_edge)
         at_an_end = gathered == corner
-        twin = gathered.astype(np.int64)
+        # the twin in int32 too when first + last fits (below 2**30 corners): the ring walk that
+        # follows reads it max-valence times (vertex_rings 0.8x with int32 twins, measured)
+        twin = gathered.astype(np.int32 if 2 * k < 2 ** 31 else np.int64)
         del first
         np.take(last, corner_edge, out=gathered)
         del last
@@ -420,7 +425,8 @@ def twins_from_corner_edges(src, dst, corner_edge, require_manifold=True):
 class VertexRings:
     """The corners around every vertex, counter-clockwise seen from outside.
 
-    ring: (k,) int64 corner ids grouped by vertex; vertex v owns
+    ring: (k,) corner ids grouped by vertex, in the twins' type (int32 from Blender's corner
+    edges, see :func:`twins_from_corner_edges`; int64 otherwise); vertex v owns
     ``ring[offsets[v]:offsets[v+1]]``. For a boundary vertex the ring is the open fan
     from the face after its outgoing boundary edge to the face before its incoming one.
     offsets: (n+1,) int64. valence: (n,) corners per vertex. is_boundary: (n,) bool.
@@ -452,16 +458,18 @@ def vertex_rings(corner_verts, he, n_vertices):
               "vertices where separate fans of faces meet", "VERT")
     is_boundary = starts_per_vertex == 1
 
-    start = np.empty(n_vertices, dtype=np.int64)
-    start[corner_verts] = np.arange(k, dtype=np.int64)      # any corner starts a closed ring
+    # corner ids in the twins' type (int32 from Blender's corner edges): half the bytes per step
+    corner_type = successor.dtype if successor.dtype == np.int32 else np.int64
+    start = np.empty(n_vertices, dtype=corner_type)
+    start[corner_verts] = np.arange(k, dtype=corner_type)   # any corner starts a closed ring
     start[corner_verts[chain_starts]] = chain_starts        # an open one starts at its boundary
 
-    ring = np.empty(k, dtype=np.int64)
+    ring = np.empty(k, dtype=corner_type)
     visited = np.zeros(n_vertices, dtype=np.int64)
     if valence.all():  # no loose vertices (the usual case): every vertex walks, nothing gathered
         active = np.arange(n_vertices, dtype=np.int64)
         first = current = start
-        position = offsets[:-1].copy()
+        position = offsets[:-1].astype(corner_type)
     else:
         active = np.flatnonzero(valence > 0)
         first = current = np.take(start, active)

@@ -182,3 +182,25 @@ def test_int32_edges_without_corner_edges_match_past_int32_keys():
                        TO_SIMPLEX)
     np.testing.assert_array_equal(result.corner_edge, expected.corner_edge)
     np.testing.assert_array_equal(result.elements.edge_source, expected.elements.edge_source)
+
+
+@pytest.mark.parametrize("name", sorted(MESHES))
+def test_corner_edge_twins_and_rings_are_int32_and_equal_the_sorted_pairing(name):
+    """Twins paired from corner edges are int32 (first + last corner fits), and the ring walk runs
+    in their type: the same twins and rings as the int64 sort pairing (a plausible bug: an int32
+    sum that wraps, or a ring written in the wrong type's slots)."""
+    from simplex_dual.core.topology import vertex_rings
+
+    V, F = MESHES[name]
+    cv = F.ravel().astype(np.int32)
+    offsets = face_offsets_of_triangles(F.shape[0])
+    _, edge_of_corner = sorted_edges(cv, offsets, V.shape[0])
+    from_edges = half_edges(cv, offsets, V.shape[0], corner_edge=edge_of_corner.astype(np.int32))
+    sorted_pairing = half_edges(cv.astype(np.int64), offsets, V.shape[0])
+    assert from_edges.twin.dtype == np.int32 and sorted_pairing.twin.dtype == np.int64
+    np.testing.assert_array_equal(from_edges.twin, sorted_pairing.twin)
+    np.testing.assert_array_equal(from_edges.twin, brute_twins(cv, offsets))
+    rings32, rings64 = vertex_rings(cv, from_edges, V.shape[0]), vertex_rings(cv, sorted_pairing, V.shape[0])
+    assert rings32.ring.dtype == np.int32 and rings64.ring.dtype == np.int64
+    for field in ("ring", "offsets", "valence", "is_boundary"):
+        np.testing.assert_array_equal(getattr(rings32, field), getattr(rings64, field))
