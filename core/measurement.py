@@ -11,7 +11,9 @@ Everything the paper's Table 1 and Figure 6 measure reads here, in one file:
 * :func:`cycle_errors`: the chain TM1 -> SM1 -> TM2 -> … with point-to-point errors
   (Figure 6);
 * :func:`surface_distance`: Metro's distance from surface A to surface B (Cignoni
-  et al. 1998; Table 1), from samples of A and a nearest-point query on B.
+  et al. 1998; Table 1), from samples of A and a nearest-point query on B; with
+  ``measured`` (the Round Trip Check, :data:`CHECK_SAMPLES`), a part of the samples
+  standing for the rest, the same max.
 
 The nearest-point query is a callable, ``distance_to_b((s, 3) points) -> (s,)``: the
 Blender layer passes one built on ``mathutils.bvhtree``, the tests a brute-force one,
@@ -45,6 +47,14 @@ SAMPLINGS = (METRO, AREA)
 METRO_SAMPLES_PER_FACE = 10
 DEFAULT_SAMPLES_PER_TRIANGLE = 10
 MIN_SAMPLES = 100_000
+# The Round Trip Check's budget (``measured`` of :func:`surface_distance`): every vertex sample,
+# every sample of the edges and triangles that could hold the max, and one in every k of
+# Metro's other edge and face samples, about this many, each weighing the k it stands for.
+# Against the full measurement (benchmarks/round_trip_check.py: Blender's icosphere at 327,680
+# triangles, a torus, bunny, horse, armadillo, both methods): max equal, mean and RMS within
+# 0.4 % (within 1.8 % at 20,000); at 327,680 triangles 0.8 s instead of 2.2 s. Meshes under about
+# 30,000 triangles have fewer samples than this: they are measured in full.
+CHECK_SAMPLES = 250_000
 
 
 def bounding_box_diagonal(points):
@@ -86,7 +96,12 @@ def sample_surface(V, F, n_samples=None, seed=0):
 
 def uniform_points(V, F, triangle, rng):
     """(s, 3) one uniform random point on each listed triangle (s,) of F over V."""
-    u, v = rng.random(triangle.size), rng.random(triangle.size)
+    return folded_points(V, F, triangle, rng.random(triangle.size), rng.random(triangle.size))
+
+
+def folded_points(V, F, triangle, u, v):
+    """(s, 3) the points of triangles (s,) of F over V at (s,) uniform draws u, v in [0, 1)
+    (a draw beyond the diagonal u + v = 1 folded back inside); ``u``, ``v`` are overwritten."""
     flip = u + v > 1.0
     u[flip], v[flip] = 1.0 - u[flip], 1.0 - v[flip]
     a, b, c = (V[F[triangle, k]] for k in range(3))
@@ -108,6 +123,12 @@ class MetroSamples:
     (f, 3) on ``triangle_of_sample`` (f,). Edge samples are made on demand, a block at a
     time (:meth:`edge_points`): at 10 samples per face most samples lie on edges, and a
     1.3M-triangle mesh would otherwise hold 10M points at once.
+
+    Subsampled (``measured`` in :func:`metro_sample_sites`): some of Metro's edge and face
+    samples only, each where the full set has it; ``edge_sample`` (e,) / ``face_sample`` (f,)
+    the rank of each among all of Metro's edge / face samples, ``edge_weight`` (e,) /
+    ``face_weight`` (f,) how many of Metro's each stands for (1 or about k); the vertex
+    samples are all there.
     """
 
     vertex_points: np.ndarray
@@ -119,6 +140,10 @@ class MetroSamples:
     edge_of_sample: np.ndarray
     face_points: np.ndarray
     triangle_of_sample: np.ndarray
+    edge_sample: np.ndarray = None
+    edge_weight: np.ndarray = None
+    face_sample: np.ndarray = None
+    face_weight: np.ndarray = None
 
     @property
     def n_vertices(self):
@@ -128,12 +153,25 @@ class MetroSamples:
     def n_edge_samples(self):
         return self.edge_of_sample.size
 
+    @property
+    def subsampled(self):
+        """Whether only some of Metro's edge and face samples are here (``edge_sample`` is set)."""
+        return self.edge_sample is not None
+
     def edge_points(self, block=slice(None)):
         """(e_block, 3) the edge samples of ``block`` (a slice of the edge samples)."""
         edge = self.edge_of_sample[block]
         first = np.cumsum(self.edge_counts) - self.edge_counts
-        rank = np.arange(self.n_edge_samples)[block] - first[edge] + 1               # 1 … count
+        index = np.arange(self.n_edge_samples)[block] if self.edge_sample is None else self.edge_sample[block]
+        rank = index - first[edge] + 1                                                # 1 … count
         return self.edge_start[edge] + self.edge_step[edge] * (rank / (self.edge_counts[edge] + 1))[:, None]
+
+    def weights(self, measured_vertices):
+        """(s,) how many of Metro's samples each sample stands for, in the order vertices (the
+        first ``measured_vertices``, weight 1), edges, faces; None when every sample is here."""
+        if not self.subsampled:
+            return None
+        return np.concatenate([np.ones(measured_vertices), self.edge_weight, self.face_weight])
 
     @property
     def points(self):
@@ -141,7 +179,36 @@ class MetroSamples:
         return np.concatenate([self.vertex_points, self.edge_points(), self.face_points])
 
 
-def metro_sample_sites(V, F, n_samples, seed=0):
+def kept_samples(counts, whole, stride, rng):
+    """The samples kept of a sequence with ``counts`` (k,) samples per element, element after element.
+
+    Every sample of the elements flagged ``whole`` (k,) bool (None: none), one at random in every
+    run of ``stride`` of the others (:func:`one_in_every`). Returns (ascending indices (s,) into
+    the full sequence, weights (s,): 1, or how many of the others each kept one stands for).
+    """
+    n = int(counts.sum())
+    in_whole = np.zeros(n, dtype=bool) if whole is None else np.repeat(whole, counts)
+    others = np.flatnonzero(~in_whole)
+    picked = others[one_in_every(others.size, stride, rng)]
+    kept = in_whole.copy()
+    kept[picked] = True
+    index = np.flatnonzero(kept)
+    return index, np.where(in_whole[index], 1.0, others.size / max(picked.size, 1))
+
+
+def one_in_every(n, stride, rng):
+    """(ceil(n / stride),) ascending indices into range(n): one at random in every run of ``stride``.
+
+    Evenly spread, as every k-th would be, but without its aliasing: Metro's edge samples
+    come a few per edge, and every k-th of them would fall at the same few places along
+    the edges (measured: +0.34 % on the mean of an icosphere, where the distance varies
+    along its edges). The last run may be shorter than ``stride``.
+    """
+    start = np.arange(0, n, stride)
+    return start + np.floor(rng.random(start.size) * np.minimum(stride, n - start)).astype(np.int64)
+
+
+def metro_sample_sites(V, F, n_samples, seed=0, measured=None, edges=None, whole_around=None):
     """Metro's samples of triangles F (m, 3) over V (n, 3), with where each was taken.
 
     As Metro 4 with default options (vcglib apps/metro, whose default budget is
@@ -152,6 +219,14 @@ def metro_sample_sites(V, F, n_samples, seed=0):
     of the rest, less the vertex count once more, as Metro computes it); counts carry
     their remainders from one element to the next. Face points are uniform random
     (Metro's Monte Carlo mode; its default mode puts the same number on a grid).
+    ``measured``: keep about this many of the edge and face samples (one in every k of each,
+    k = ceil((edge + face samples) / measured); the vertex samples are always all kept),
+    a cheaper estimate of the same measurement (:func:`surface_distance`); None keeps all.
+    ``whole_around`` (n,) bool: with ``measured``, every sample of the edges and triangles
+    with a flagged corner is kept too. The kept samples are those of the full set, at the
+    same places (the face points from the same draws).
+    ``edges``: F's distinct edges (k, 2) as found here (u < v, ascending u * n + v), when they
+    are known already (:meth:`.nearest.CorrespondingSurface.unique_edges`).
     Returns :class:`MetroSamples`.
     """
     rng = np.random.default_rng(seed)
@@ -163,19 +238,38 @@ def metro_sample_sites(V, F, n_samples, seed=0):
         none, no_points = np.zeros(0, dtype=np.int64), np.zeros((0, 3))
         return MetroSamples(V[vertices], vertices, no_points, no_points, np.zeros((0, 2), np.int64), none, none,
                             no_points, none)
-    # Unique edges in (u, v) order, u < v, as one integer key each (np.unique on rows sorts
-    # pairs lexicographically, several times slower).
-    pairs = F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
-    n = np.int64(V.shape[0])
-    keys = np.unique(np.minimum(pairs[:, 0], pairs[:, 1]).astype(np.int64) * n + np.maximum(pairs[:, 0], pairs[:, 1]))
-    edges = np.stack([keys // n, keys % n], axis=1)
+    if edges is None:
+        # Unique edges in (u, v) order, u < v, as one integer key each (np.unique on rows sorts
+        # pairs lexicographically, several times slower).
+        pairs = F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+        n = np.int64(V.shape[0])
+        keys = np.unique(np.minimum(pairs[:, 0], pairs[:, 1]).astype(np.int64) * n
+                         + np.maximum(pairs[:, 0], pairs[:, 1]))
+        edges = np.stack([keys // n, keys % n], axis=1)
     start, step = V[edges[:, 0]], V[edges[:, 1]] - V[edges[:, 0]]
     per_edge = carried_counts(np.linalg.norm(step, axis=1) * np.sqrt(left / total_area))
-    edge = np.repeat(np.arange(len(edges)), per_edge)
-    left = max(left - vertices.size - edge.size, 0)  # Metro subtracts its vertex samples twice; so do we
-    triangle = np.repeat(np.arange(len(F)), carried_counts(area * (left / total_area)))
+    n_edge = int(per_edge.sum())
+    left = max(left - vertices.size - n_edge, 0)  # Metro subtracts its vertex samples twice; so do we
+    per_face = carried_counts(area * (left / total_area))
+    n_face = int(per_face.sum())
+    stride = 1 if measured is None else max(1, -(-(n_edge + n_face) // max(int(measured), 1)))
+    if stride == 1:
+        edge = np.repeat(np.arange(len(edges)), per_edge)
+        triangle = np.repeat(np.arange(len(F)), per_face)
+        return MetroSamples(V[vertices], vertices, start, step, edges, per_edge, edge,
+                            uniform_points(V, F, triangle, rng), triangle)
+    # The draws of every face sample, as the full set makes them, before any other use of rng.
+    u, v = rng.random(n_face), rng.random(n_face)
+    whole_edges, whole_faces = (None, None) if whole_around is None else \
+        (whole_around[edges].any(axis=1), whole_around[F].any(axis=1))
+    edge_sample, edge_weight = kept_samples(per_edge, whole_edges, stride, rng)
+    face_sample, face_weight = kept_samples(per_face, whole_faces, stride, rng)
+    # Each kept sample's element, found by rank (the full lists are never made).
+    edge = np.searchsorted(np.cumsum(per_edge), edge_sample, side="right")
+    triangle = np.searchsorted(np.cumsum(per_face), face_sample, side="right")
     return MetroSamples(V[vertices], vertices, start, step, edges, per_edge, edge,
-                        uniform_points(V, F, triangle, rng), triangle)
+                        folded_points(V, F, triangle, u[face_sample], v[face_sample]), triangle, edge_sample,
+                        edge_weight, face_sample, face_weight)
 
 
 def metro_samples(V, F, n_samples, seed=0):
@@ -185,10 +279,11 @@ def metro_samples(V, F, n_samples, seed=0):
     return sites.points, sites.n_vertices
 
 
-def distance_summary(distances, diagonal, extremes=()):
+def distance_summary(distances, diagonal, extremes=(), weights=None):
     """min / max / mean / rms of sample ``distances`` as ratios of ``diagonal``.
 
-    Mean and RMS weigh every sample alike; ``extremes`` (e.g. the vertices of the
+    Mean and RMS weigh every sample alike, or by ``weights`` (s,) when given (how many
+    samples each stands for); ``extremes`` (e.g. the vertices of the
     ``area`` sampling) count in min and max only. Every distance is divided by the
     diagonal first, so the squares of the RMS neither overflow (1e30) nor underflow
     (1e-30): the ratios are the same at any finite scale. Refuses a zero or non-finite
@@ -201,11 +296,16 @@ def distance_summary(distances, diagonal, extremes=()):
                         f"to it are undefined")
     ratio = np.asarray(distances, dtype=np.float64) / diagonal
     every = np.concatenate([ratio, np.asarray(extremes, dtype=np.float64) / diagonal])
+    if weights is None:
+        mean, mean_square = ratio.mean(), np.mean(ratio * ratio)
+    else:
+        weights = np.asarray(weights, dtype=np.float64)
+        mean, mean_square = (np.dot(weights, ratio) / weights.sum(), np.dot(weights, ratio * ratio) / weights.sum())
     return {
         "min": float(every.min()),
         "max": float(every.max()),
-        "mean": float(ratio.mean()),
-        "rms": float(np.sqrt(np.mean(ratio * ratio))),
+        "mean": float(mean),
+        "rms": float(np.sqrt(mean_square)),
         "samples": int(every.size),
         "diagonal": float(diagonal),
     }
@@ -237,7 +337,8 @@ def same_connectivity(A, B):
     return (len(A[0]) == len(B[0]) and np.array_equal(A[1], B[1]) and np.array_equal(A[2], B[2]))
 
 
-def surface_distance(A, B, distance_to_b=None, n_samples=None, seed=0, sampling=METRO, progress=None, local=None):
+def surface_distance(A, B, distance_to_b=None, n_samples=None, seed=0, sampling=METRO, progress=None, local=None,
+                     measured=None):
     """Distance from surface A to surface B, each (points, corner_verts, face_offsets).
 
     ``distance_to_b``: callable, (s, 3) points -> (s,) distances to surface B (the exact
@@ -252,6 +353,15 @@ def surface_distance(A, B, distance_to_b=None, n_samples=None, seed=0, sampling=
     :func:`distance_summary` (ratios of the bounding-box diagonal of A's face vertices)
     plus ``vertex_distances`` (n_A,), each A vertex's distance to B (NaN for A's loose
     vertices in the local search). Loose vertices of A are not sampled.
+
+    ``measured`` (``METRO`` only): measure about this many of Metro's edge and face samples,
+    one at random in every k of each (all the vertex samples still), each weighing k in mean
+    and RMS: an estimate of the full measurement at a fraction of its cost (the Round Trip
+    Check, :data:`CHECK_SAMPLES`). Where B shares A's faces, every sample of the edges and
+    triangles with a corner displaced by more than the vertices' largest distance is
+    measured too (only those can exceed it), so the max is the full measurement's (the
+    cost rises toward the full one where most vertices moved that far). ``samples`` then
+    counts the samples measured, ``represented`` those of the full measurement.
     """
     if sampling not in SAMPLINGS:
         raise ValueError(f"unknown sampling {sampling!r}; expected one of {', '.join(SAMPLINGS)}")
@@ -269,14 +379,28 @@ def surface_distance(A, B, distance_to_b=None, n_samples=None, seed=0, sampling=
         vertex_d = distance_to_b(VA)
     if sampling == METRO:
         budget = n_samples or METRO_SAMPLES_PER_FACE * max(len(triangles), int(np.sum(np.diff(B[2]) - 2)))
-        sites = metro_sample_sites(VA, triangles, budget, seed)
+        whole_around = None
+        if measured is not None and search is not None and used.any():
+            # A sample p on A's edge or triangle is no farther from B than the point with its
+            # barycentric coordinates on the same element of B, whose distance is at most the
+            # largest of the corners' displacements (convexity): where none moved by more than
+            # the vertices' largest distance, no sample there can exceed it. Measuring every
+            # sample of the other elements keeps the max of the full measurement exactly.
+            displaced = np.sqrt(np.sum((np.asarray(B[0], dtype=np.float64) - VA) ** 2, axis=1))
+            whole_around = displaced > np.max(vertex_d[used])
+        sites = metro_sample_sites(VA, triangles, budget, seed, measured,
+                                   edges=None if search is None else search.unique_edges(),
+                                   whole_around=whole_around)
         if search is None:
             rest_d = distance_to_b(np.concatenate([sites.edge_points(), sites.face_points]))
         else:
             rest_d = np.concatenate([search.on_edges(sites), search.on_triangles(sites.face_points,
                                                                                   sites.triangle_of_sample)])
         # Metro's first samples are A's vertices, whose distances are already known.
-        summary = distance_summary(np.concatenate([vertex_d[used], rest_d]), diagonal)
+        weights = sites.weights(int(used.sum()))
+        summary = distance_summary(np.concatenate([vertex_d[used], rest_d]), diagonal, weights=weights)
+        if weights is not None:
+            summary["represented"] = int(round(weights.sum()))
     else:
         samples, triangle = sample_surface(VA, triangles, n_samples, seed)
         distances = distance_to_b(samples) if search is None else search.on_triangles(samples, triangle)

@@ -96,6 +96,17 @@ class TriangleNeighbourhoods:
         ring_offsets = np.concatenate([[0], np.cumsum(np.bincount(u, minlength=n_vertices))])
         return cls(F, neighbours, ring_offsets, ring_order // 3, sorted_keys, owner, int(n_vertices))
 
+    def unique_edges(self):
+        """((k, 2) the distinct edges (u, v), u < v, in ascending key u * n + v, as ``np.unique`` of
+        the keys gives them; (k, 2) the triangles on either side of each, as :meth:`edge_sides`)."""
+        keys = self.edge_keys
+        first = np.flatnonzero(np.insert(keys[1:] != keys[:-1], 0, keys.size > 0))   # the first of every run
+        unique = keys[first]
+        after = np.minimum(first + 1, len(keys) - 1)
+        side = self.edge_triangle[first]
+        sides = np.stack([side, np.where(keys[after] == unique, self.edge_triangle[after], side)], axis=1)
+        return np.stack([unique // self.n_vertices, unique % self.n_vertices], axis=1), sides
+
     def edge_sides(self, edges):
         """(k, 2) the triangles on either side of (k, 2) edges (the same one twice on a boundary)."""
         keys = np.minimum(edges[:, 0], edges[:, 1]) * self.n_vertices + np.maximum(edges[:, 0], edges[:, 1])
@@ -167,11 +178,24 @@ def nearest_among(points, candidates, table, with_edges=True):
 
 def shortest_altitudes(points, triangles):
     """(m,) each triangle's shortest altitude (twice its area over its longest edge; 0 if degenerate)."""
+    return normals_and_altitudes(points, triangles)[1]
+
+
+def normals_and_altitudes(points, triangles):
+    """((3, m) unit normals (0 for a degenerate triangle), (m,) shortest altitudes) of (m, 3) triangles.
+
+    The normals are :func:`triangle_table`'s rows 9:12 and the altitudes :func:`shortest_altitudes`,
+    value for value, from one gather of the corners (what the local search needs of the sampled
+    surface).
+    """
     a, b, c = (np.ascontiguousarray(points[triangles[:, k]].T) for k in range(3))
-    double_area = np.sqrt(dot(cross(b - a, c - a), cross(b - a, c - a)))
-    longest = np.sqrt(np.maximum(np.maximum(dot(b - a, b - a), dot(c - b, c - b)), dot(a - c, a - c)))
+    e0, e1 = b - a, c - a
+    normal = cross(e0, e1)
+    double_area = np.sqrt(dot(normal, normal))
+    longest = np.sqrt(np.maximum(np.maximum(dot(e0, e0), dot(c - b, c - b)), dot(e1, e1)))
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(longest > 0, double_area / longest, 0.0)
+        altitude = np.where(longest > 0, double_area / longest, 0.0)
+    return normal / np.where(double_area > 0, double_area, np.inf), altitude
 
 
 def blocks(n, size=BLOCK):
@@ -232,14 +256,33 @@ class CorrespondingSurface:
         self.table = triangle_table(self.points, self.neighbourhoods.triangles)
         # A triangle that turned in the round trip may have folded over its neighbours' samples:
         # no vouching there. Its trust is its shortest altitude in A, or 0 when it turned.
-        turned = dot(triangle_table(reference, self.neighbourhoods.triangles)[9:12], self.table[9:12]) \
-            < np.cos(self.MAX_TURN)
-        self.altitude = np.where(turned, 0.0, shortest_altitudes(reference, self.neighbourhoods.triangles))
+        reference_normals, altitude = normals_and_altitudes(reference, self.neighbourhoods.triangles)
+        turned = dot(reference_normals, self.table[9:12]) < np.cos(self.MAX_TURN)
+        self.altitude = np.where(turned, 0.0, altitude)
         self.exact, self.progress = exact, progress
         self.exact_queries = 0  # samples sent to ``exact`` (for the record)
+        self._edges = None      # (edges, sides) of :meth:`unique_edges`, once asked for
+
+    def unique_edges(self):
+        """(k, 2) the shared triangles' distinct edges, in the order of
+        :func:`.measurement.metro_sample_sites` (which need not find them again, a sort of every
+        edge); :meth:`on_edges` then knows their sides without a search."""
+        if self._edges is None:
+            self._edges = self.neighbourhoods.unique_edges()
+        return self._edges[0]
 
     def at_vertices(self, sample_points, vertices):
-        """(v,) distances of samples taken at A's ``vertices`` (v,); inf for a vertex in no triangle."""
+        """(v,) distances of samples taken at A's ``vertices`` (v,); inf for a vertex in no triangle.
+
+        A block of vertices at a time: all rings at once were a (16, 6 v) gather, 125 MB at
+        327,680 triangles, whose first touches cost more than blocks that stay in memory
+        already touched."""
+        out = np.empty(len(vertices))
+        for block in blocks(len(vertices), BLOCK // 8):  # about 6 ring entries a vertex
+            out[block] = self._at_vertices(sample_points[block], vertices[block])
+        return out
+
+    def _at_vertices(self, sample_points, vertices):
         counts, slots = ring_slots(vertices, self.neighbourhoods)
         triangle = self.neighbourhoods.ring[slots]
         sample = np.repeat(np.arange(len(vertices)), counts)
@@ -254,7 +297,10 @@ class CorrespondingSurface:
     def on_edges(self, sites):
         """(e,) distances of the edge samples of ``sites`` (:class:`.measurement.MetroSamples`),
         made and measured a block at a time."""
-        sides = self.neighbourhoods.edge_sides(sites.edges)                # (k, 2), once per edge
+        if self._edges is not None and sites.edges is self._edges[0]:
+            sides = self._edges[1]                                          # (k, 2), once per edge
+        else:
+            sides = self.neighbourhoods.edge_sides(sites.edges)
         out = np.empty(sites.n_edge_samples)
         for block in blocks(sites.n_edge_samples):
             out[block] = self._measure(sites.edge_points(block), sides[sites.edge_of_sample[block]])

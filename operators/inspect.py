@@ -15,6 +15,7 @@ from ..blender.nearest import surface_distance
 from ..blender.problems import remember_indices
 from ..blender.statistics import statistics_of
 from ..core import round_trip_of_arrays
+from ..core.measurement import CHECK_SAMPLES
 from .convert import current_mesh
 from .options import CORE_METHOD, ActiveMeshInObjectOrEditMode, JobOperator
 
@@ -65,7 +66,17 @@ class OBJECT_OT_simplex_dual_select_non_manifold(ActiveMeshInObjectOrEditMode, b
 def round_trip_work(points, corner_verts, face_offsets, method, w):
     """The work of the round-trip check on arrays (a :class:`.options.Job`'s ``work``):
     returns the summary of :func:`..blender.nearest.surface_distance` (ratios of the bounding-box
-    diagonal) from the mesh to its round trip, reporting progress as the samples are measured."""
+    diagonal) from the mesh to its round trip, reporting progress as the samples are measured.
+
+    Metro's samples as the batch ``compare`` takes them, of which every vertex sample, every
+    sample of the elements that could hold the max, and about
+    :data:`..core.measurement.CHECK_SAMPLES` of the other edge and face samples are measured
+    (each weighing what it stands for): 1.0-1.2 s instead of 2.4-2.7 s at 327,680 triangles, max
+    equal and mean / RMS within 0.4 % of the full measurement (benchmarks/round_trip_check.py).
+    The conversions stay in float64: in Blender's float32 a round trip that moves the
+    surface by less than float32's rounding (an icosphere by tangent planes: mean 7.5e-9 of
+    the diagonal) would be measured as that rounding (+33 % on the mean), for 0.07 s.
+    """
 
     def work(report):
         report(0.0, "Converting to the dual mesh and back")
@@ -75,7 +86,7 @@ def round_trip_work(points, corner_verts, face_offsets, method, w):
         def measured(done, total):
             report(0.1 + 0.9 * done / max(total, 1), f"Measuring distances, {done:,} of {total:,} samples")
 
-        return surface_distance(original, back, progress=measured)
+        return surface_distance(original, back, progress=measured, measured=CHECK_SAMPLES)
 
     return work
 
