@@ -218,15 +218,46 @@ def source_edges_and_corner_edge(corner_verts, face_offsets, n_points, edges, co
     return edges, corner_edge
 
 
-def check_corner_edges(corner_verts, face_offsets, edges, corner_edge):
+def corner_edge_ends(edges, corner_edge):
+    """(k, 2) ``edges[corner_edge]``: the two vertices of every corner's edge.
+
+    int32 rows (Blender's) are gathered whole, each viewed as one int64: one random gather of 8
+    bytes instead of two of 4 and no contiguous copies of the columns (0.4x the time at 983,040
+    corners, measured; np.take, 0.7x fancy indexing's time even with its int32 index widened).
+    """
+    edges = np.asarray(edges)
+    if edges.dtype.itemsize == 4 and edges.flags.c_contiguous and edges.ndim == 2 and edges.shape[1] == 2:
+        return np.take(edges.view(np.int64).ravel(), corner_edge).view(edges.dtype).reshape(-1, 2)
+    ends = np.empty((corner_edge.size, 2), edges.dtype)
+    ends[:, 0] = np.take(edges[:, 0], corner_edge)
+    ends[:, 1] = np.take(edges[:, 1], corner_edge)
+    return ends
+
+
+def check_corner_edges(corner_verts, face_offsets, edges, corner_edge, ends=None, forward=None):
     """Refuse (MeshError naming the faces) corner edges that do not join each corner's vertex to the next one's.
 
-    corner_verts (k,), face_offsets (f+1,); edges (e, 2); corner_edge (k,) into them, in range.
+    corner_verts (k,), face_offsets (f+1,); edges (e, 2); corner_edge (k,) into them, in range;
+    ends: (k, 2) :func:`corner_edge_ends` and forward: (k,) ``ends[:, 0] == corner_verts`` when
+    the caller has them (then not computed again).
     """
-    start = np.ascontiguousarray(edges[:, 0])[corner_edge]   # fancy indexing: np.take would widen int32 first
-    end = np.ascontiguousarray(edges[:, 1])[corner_edge]
-    following = next_in_faces(corner_verts, face_offsets)
-    joins = ((start == corner_verts) & (end == following)) | ((end == corner_verts) & (start == following))
+    ends = corner_edge_ends(edges, corner_edge) if ends is None else ends
+    start, end = ends[:, 0], ends[:, 1]
+    forward = start == corner_verts if forward is None else forward
+    wide = np.result_type(ends.dtype, corner_verts.dtype)
+    # {start, end} = {vertex, next vertex} exactly when start is one of them and the sums agree (the
+    # other is then the other one; sums that wrap around the integer type still decide it: the wrap
+    # is a bijection, in one type for both): four passes after the start's test, not seven. The
+    # next vertex is the next entry but at each face's last corner: shifted views for all corners,
+    # then those again with their face's first vertex (no (k,) table of next vertices built).
+    last, first = face_offsets[1:] - 1, face_offsets[:-1]
+    joins = forward.copy()
+    joins[:-1] |= start[:-1] == corner_verts[1:]
+    joins[last] = forward[last] | (start[last] == corner_verts[first])
+    pair_sum = np.empty(corner_verts.size, dtype=wide)
+    np.add(corner_verts[:-1], corner_verts[1:], out=pair_sum[:-1], dtype=wide)
+    pair_sum[last] = np.add(corner_verts[last], corner_verts[first], dtype=wide)
+    joins &= np.add(start, end, dtype=wide) == pair_sum
     if not joins.all():
         bad = np.flatnonzero(~joins)
         faces = np.unique(np.searchsorted(face_offsets, bad, side="right") - 1)
@@ -426,15 +457,17 @@ def triangle_elements(topology, source_edges=None, source_corner_edge=None):
     T, N, S = topology.n_triangles, topology.n_vertices, topology.n_simplex_vertices
     cv, offsets = topology.face_corner_verts, topology.face_offsets
     source_edges, corner_edge = source_edges_and_corner_edge(cv, offsets, S, source_edges, source_corner_edge)
-    if source_corner_edge is not None:
-        # The caller's: a closed simplex topology never reads them (DualTopology.from_simplex's
-        # shortcut), and a wrong table would give Blender edges that no face has. 4-6 ms at 327,680 triangles.
-        check_corner_edges(cv, offsets, source_edges, corner_edge)
     loose_source = loose_of(S, cv) if topology.dropped_vertices else np.empty(0, np.int64)
     L = loose_source.size
     E_source = len(source_edges)
+    # The caller's corner edges are checked: a closed simplex topology never reads them
+    # (DualTopology.from_simplex's shortcut), and a wrong table would give Blender edges that no
+    # face has. The closed maps check them on the edge ends they gather anyway.
+    check = source_corner_edge is not None
     if topology.midpoint_vertex.size == 0 and 2 * E_source == cv.size:
-        return closed_triangle_elements(topology, source_edges, corner_edge, loose_source)
+        return closed_triangle_elements(topology, source_edges, corner_edge, loose_source, check=check)
+    if check:
+        check_corner_edges(cv, offsets, source_edges, corner_edge)
     face_of_corner, _, previous_corner = corner_cycles(offsets)
 
     # corners: triangulation corner (i, k) <- the simplex corner of point p_i in face triangles[i, k]
@@ -472,45 +505,59 @@ def triangle_elements(topology, source_edges=None, source_corner_edge=None):
         topology=topology, point_gather=np.maximum(point_source, 0))
 
 
-def closed_triangle_elements(topology, source_edges, corner_edge, loose_source):
+def closed_triangle_elements(topology, source_edges, corner_edge, loose_source, check=False):
     """:func:`triangle_elements` of a closed simplex mesh whose every edge has two faces (no
     helper, no loose edge: twice as many corners as edges), by whole-array passes that need no
     corner cycles: 0.45x the general path's time (15-17 against 35-37 ms at 327,680 triangles, paired).
+    ``check``: refuse corner edges that disagree with the corners (:func:`check_corner_edges`, on
+    the edge ends gathered here anyway).
 
     An edge (p, q) has one corner running p -> q (its face is the dual edge's second vertex) and
-    one running q -> p (the first): one gather of p and one scatter of the corners' faces into
-    the flat edge table, instead of the corner-pair scatters and two gathers through them. The
-    edge entering a corner is the corner edges shifted by one within each face (two sequential
-    copies), instead of a gather through the previous corners (built as an int64 array).
+    one running q -> p (the first): one gather of the edges' ends and one scatter of the corners'
+    faces into the flat edge table, instead of the corner-pair scatters and two gathers through
+    them. The edge entering a corner of point p in face f_k is the one leaving p in the next face
+    of p's ring, f_(k+1) (the edge across triangle edge k): the corner edges gathered at the
+    triangle corners, shifted by one column, instead of a (k,) shift within faces and a gather.
     """
     T, N = topology.n_triangles, topology.n_vertices
     cv, offsets = topology.face_corner_verts, topology.face_offsets
     E = len(source_edges)
-    face_of_corner = np.repeat(np.arange(N, dtype=np.int64), np.diff(offsets))
     known = topology.triangle_corners
-    corner_source = (simplex_corners_of_triangles(topology, face_of_corner) if known is None
-                     else np.asarray(known, dtype=np.int64).ravel())
-    # fancy indexing: np.take would widen int32 corner edges to an int64 copy first (k,)
-    forward = np.ascontiguousarray(source_edges[:, 0])[corner_edge] == cv
-    slot = np.add(corner_edge, corner_edge, dtype=np.int32 if 2 * E < 2 ** 31 else np.int64)
+    ends = corner_edge_ends(source_edges, corner_edge)
+    forward = ends[:, 0] == cv
+    if check:
+        check_corner_edges(cv, offsets, source_edges, corner_edge, ends=ends, forward=forward)
+    del ends
+    # int64 slots: a scatter through an int32 index takes 1.7x the time (measured)
+    slot = np.add(corner_edge, corner_edge, dtype=np.int64)
     slot += forward
     del forward
-    # Every corner's edge joins its vertex to the next (checked by triangle_elements), and 2E corners
-    # fill the 2E slots only if each edge has one corner each way: an edge listed twice would not.
-    once = np.zeros(2 * E, dtype=bool)
-    once[slot] = True
-    if not once.all():   # some slot taken twice: name the faces of the corners that share one
-        shared = np.bincount(slot, minlength=2 * E)[slot] > 1
-        refuse_if(np.unique(face_of_corner[shared]), "malformed",
-                  "faces whose corner edges disagree with the corners' vertices", "FACE")
-    del once
-    # zero-filled: an edge table that disagrees with its corners (two on one side) still gives valid indices
+    face_of_corner = np.repeat(np.arange(N, dtype=np.int32 if N < 2 ** 31 else np.int64), np.diff(offsets))
+    # The 2E corners fill the 2E slots, each once. Every corner's edge joins its vertex to the next
+    # (checked, or matched so by corner_edges_from or sorted_edges), and the mesh's E vertex pairs
+    # are distinct (every point has 3 distinct neighbours: a face repeating no point, topology
+    # checked), so each of the E edge ids names one pair: both corners of a pair name the same id,
+    # one running each way. (A flag scatter checking it never fired in 20,000 corrupted tables.)
+    # Zero-filled all the same (1 ms): should that reasoning ever fail, every index stays valid.
     edges = np.zeros((E, 2), dtype=np.int64)
     edges.ravel()[slot] = face_of_corner
-    del slot, face_of_corner
-    entering_edge = next_in_faces(corner_edge, offsets, step=-1)   # two sequential copies, no corner cycles
-    dual_corner_edge = entering_edge[corner_source]
-    del entering_edge
+    del slot
+    if known is None:
+        corner_source = simplex_corners_of_triangles(topology, face_of_corner.astype(np.int64))
+        entering_edge = next_in_faces(corner_edge, offsets, step=-1)   # two sequential copies, no corner cycles
+        dual_corner_edge = entering_edge[corner_source]
+        del entering_edge
+    else:
+        # each edge's two corners name it (checked above): the edge entering corner k is the one
+        # leaving the point's corner k + 1
+        corner_source = np.asarray(known, dtype=np.int64).ravel()
+        leaving = corner_edge[corner_source].reshape(T, 3)
+        dual_corner_edge = np.empty_like(leaving)
+        dual_corner_edge[:, :2] = leaving[:, 1:]
+        dual_corner_edge[:, 2] = leaving[:, 0]
+        dual_corner_edge = dual_corner_edge.ravel()
+        del leaving
+    del face_of_corner
     L = loose_source.size
     point_source = np.concatenate([np.arange(N, dtype=np.int64), np.full(L, -1, dtype=np.int64)])
     return DualElements(

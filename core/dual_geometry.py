@@ -103,6 +103,17 @@ def simplex_normals_and_radii(Pt, topology):
     return normals, radii
 
 
+def face_run(faces):
+    """``faces`` (f,) as a slice when they are consecutive ids (all faces of one size, an icosphere's
+    hexagons after its 12 pentagons), else as they are: through a slice the per-face results are
+    plain copies and views (a (3, f) fancy scatter took 1.5 ms at 163,830 faces, a slice copy 0.15,
+    measured)."""
+    f = faces.size
+    if f and faces[-1] - faces[0] == f - 1 and (np.diff(faces) == 1).all():
+        return slice(int(faces[0]), int(faces[-1]) + 1)
+    return faces
+
+
 def face_groups(topology, faces):
     """Split ``faces`` by size: [(faces of size L, (L, f_L) intp corner vertex ids), …] (ascending L)."""
     offsets, cv = topology.face_offsets, topology.face_corner_verts
@@ -112,10 +123,16 @@ def face_groups(topology, faces):
     # the sizes present by a count, not a sort (np.unique: 3 ms at 163,842 faces)
     for L in np.flatnonzero(np.bincount(sizes)):
         members = faces[sizes == L]
+        f = members.size
         # intp: the tables index gathers, and np.take converts other index types on every call
-        corners = np.empty((L, members.size), dtype=np.intp)
+        corners = np.empty((L, f), dtype=np.intp)
         if members.size == faces.size and every:   # one size: the corner table's columns, no index built
             corners[:] = cv.reshape(-1, L).T
+        elif isinstance(face_run(members), slice):
+            # a run of consecutive faces: their corners in one block, one pass over it instead of L
+            # gathers at stride L each reading all of it (0.6x face_groups' time there, measured)
+            start = offsets[members[0]]
+            corners[:] = cv[start:start + L * f].reshape(f, L).T
         else:   # row by row: (f,) gathers at stride L, nearly sequential
             index = offsets[members].astype(np.intp)
             for i in range(L):
@@ -129,8 +146,10 @@ def face_centroids(Pt, topology, groups=None):
     """(3, N) the centroid of every simplex face's vertices Pt (3, S); groups: face_groups of all faces."""
     centroid = np.empty((3, topology.n_vertices), Pt.dtype)
     for faces, corners in groups or face_groups(topology, np.arange(topology.n_vertices)):
-        for block in chunks(faces.size):
-            centroid[:, faces[block]] = np.take(Pt, corners[:, block], axis=1).mean(axis=1)
+        run = face_run(faces)
+        for block in chunks(faces.size):   # a run: slices, no scatter
+            where = slice(run.start + block.start, run.start + block.stop) if isinstance(run, slice) else faces[block]
+            centroid[:, where] = np.take(Pt, corners[:, block], axis=1).mean(axis=1)
     return centroid
 
 
@@ -148,15 +167,17 @@ def triangle_sums(values, topology):
 def neighbour_means(values, sums, faces, corners):
     """(3, f) mean of ``values`` (3, N) over the edge neighbours of each of f interior vertices.
 
-    faces: (f,) the vertices; corners: (L, f) their simplex faces; sums: :func:`triangle_sums`.
+    faces: (f,) the vertices, or the slice of them (:func:`face_run`); corners: (L, f) their
+    simplex faces; sums: :func:`triangle_sums`.
     Around an interior vertex j of valence L each neighbour lies in exactly two of its L
     triangles, so the neighbours' mean is (sum over j's triangles of their sums - L x_j) / 2L:
     half the mean triangle sum less half x_j, with no edge list.
     """
-    mean_sum = np.empty((3, faces.size), sums.dtype)
-    for block in chunks(faces.size):
+    f = corners.shape[1]
+    mean_sum = np.empty((3, f), sums.dtype)
+    for block in chunks(f):
         mean_sum[:, block] = np.take(sums, corners[:, block], axis=1).mean(axis=1)
-    return 0.5 * (mean_sum - gather(values, faces))
+    return 0.5 * (mean_sum - (values[:, faces] if isinstance(faces, slice) else gather(values, faces)))
 
 
 def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN):
@@ -179,11 +200,12 @@ def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpe
     # the float64 path's peak, where it would be twice that and is not done)
     keep_corners = Pt.dtype == np.float32 and every_face is not None and method != CENTER_OF_MASS and sharpen
     corner_positions = [None] * len(groups)
+    targets = [face_run(faces) for faces, _ in groups]   # a run of faces: slices, no scatter
     if keep_corners:
         corner_positions = [gather(Pt, corners) for _, corners in groups]      # (3, L, f) each
         centroid = np.empty((3, topology.n_vertices), Pt.dtype)
-        for (faces, _), positions in zip(groups, corner_positions):
-            centroid[:, faces] = positions.mean(axis=1)          # as face_centroids: the same sums
+        for target, positions in zip(targets, corner_positions):
+            centroid[:, target] = positions.mean(axis=1)          # as face_centroids: the same sums
     else:
         centroid = face_centroids(Pt, topology, every_face) if method == CENTER_OF_MASS or sharpen else None
     V = centroid if method == CENTER_OF_MASS else np.empty((3, topology.n_vertices), Pt.dtype)
@@ -192,10 +214,13 @@ def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpe
         normals, radii = simplex_normals_and_radii(Pt, topology)
         weights = radii ** 2                                                            # eq. 23
         sums = triangle_sums(centroid, topology) if sharpen else None
-        for (faces, corners), positions in zip(groups, corner_positions):
-            means = neighbour_means(centroid, sums, faces, corners) if sharpen else None
-            V[:, faces] = tangent_plane_points(Pt, normals, weights, corners, w, neighbour_means=means,
-                                               sharpen=sharpen, corner_positions=positions)
+        for (faces, corners), positions, target in zip(groups, corner_positions, targets):
+            means = neighbour_means(centroid, sums, target, corners) if sharpen else None
+            solved = tangent_plane_points(Pt, normals, weights, corners, w, neighbour_means=means, sharpen=sharpen,
+                                          corner_positions=positions,
+                                          out=V[:, target] if isinstance(target, slice) else None)
+            if not isinstance(target, slice):
+                V[:, faces] = solved
     if origin is not None:
         global_frame(V, origin, scale)
         V[:, topology.boundary_vertices] = P[topology.corner_vertex].T  # exact, not (p - o) + o

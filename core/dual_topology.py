@@ -339,7 +339,7 @@ class DualTopology:
 
 
 # Row 3 * backward + r: a point's three corners, stored (first, middle, last) in corner order, in
-# counter-clockwise order starting at stored column r; backward 0 is the ring first -> middle ->
+# counter-clockwise order starting at stored corner r; backward 0 is the ring first -> middle ->
 # last, backward 1 the ring first -> last -> middle.
 RING_ORDERS = np.array([[0, 1, 2], [1, 2, 0], [2, 0, 1], [0, 2, 1], [1, 0, 2], [2, 1, 0]])
 
@@ -350,7 +350,7 @@ def closed_trivalent_topology(cv, offsets, S, lead_face=None):
     decides, and refuses what it must). ``cv``, ``offsets``: polygons checked by
     :func:`.check_polygons` except for repeated vertices, which this checks its own way.
 
-    Fixed-width (S, 3) tables instead of half-edges and ring walks (about 0.5x the time of
+    Fixed-width (3, S) tables instead of half-edges and ring walks (about 0.5x the time of
     :meth:`DualTopology.from_general_simplex` at 327,680 points, measured). A point's corners
     are found in corner order by three scatters, the last, then the last of the others, then the
     one left: every point gets one in each exactly when each has 3 corners (given 3S corners).
@@ -366,75 +366,77 @@ def closed_trivalent_topology(cv, offsets, S, lead_face=None):
     K = cv.size
     if K != 3 * S:
         return None
-    # int32 scratch below 2**31 corners (the grouping takes 0.75x the time in int32, measured).
+    # Tables are (3, S), one contiguous row per stored corner (first, middle, last): the ascending,
+    # orientation and lead-face tests run on contiguous rows, and two (k,) gathers of the vertices
+    # before and after the corners beat one (k, 2) gather of both built with strided writes
+    # (together 0.87x the time of the (S, 3) tables, measured at 327,680 points).
     # Scatters keep the last write: the last corner of each point, then the last of the others (the
     # middle), then the one left (the first): one (k,) scatter and two (S,) ones instead of a second,
-    # reversed (k,) scatter for the first corners (0.97x the time, measured).
+    # reversed (k,) scatter for the first corners (0.97x the time, measured). Their indices in intp:
+    # numpy scatters through int32 indices converting them piecewise (0.97x with one conversion).
     index_type = np.int32 if K < 2 ** 31 else np.int64
-    corner = np.arange(K, dtype=index_type)
-    last = np.full(S, -1, dtype=index_type)
-    last[cv] = corner
-    del corner
+    stored = np.empty((3, S), dtype=np.int64)        # each point's corners in corner order
+    first, middle, last = stored
+    vertex = cv.astype(np.intp)
+    last.fill(-1)
+    last[vertex] = np.arange(K, dtype=np.int64)
     if not (last >= 0).all():                        # a point in no face
         return None
     left = np.ones(K, dtype=bool)                    # corners not yet assigned
     left[last] = False
     others = np.flatnonzero(left)                    # 2S corners
-    middle = np.full(S, -1, dtype=index_type)
-    middle[np.take(cv, others)] = others
+    middle.fill(-1)
+    middle[np.take(vertex, others)] = others
     del others
     if not (middle >= 0).all():                      # a point with 1 corner
         return None
     left[middle] = False
     others = np.flatnonzero(left)                    # S corners
     del left
-    first = np.full(S, -1, dtype=index_type)
-    first[np.take(cv, others)] = others
-    del others
+    first.fill(-1)
+    first[np.take(vertex, others)] = others
+    del others, vertex
     if not (first >= 0).all():                       # a point with 2 corners (so another has 4 or more)
         return None
-    stored = np.empty((S, 3), dtype=np.int64)        # (S, 3) each point's corners in corner order
-    stored[:, 0], stored[:, 1], stored[:, 2] = first, middle, last
-    del first, middle, last
     N = offsets.size - 1
-    faces = np.take(np.repeat(np.arange(N, dtype=np.int64), np.diff(offsets)), stored)   # (S, 3) ascending
+    # int32 faces below 2**31 (widened once at the end: 0.94x the time, measured)
+    faces = np.take(np.repeat(np.arange(N, dtype=index_type), np.diff(offsets)), stored)   # (3, S) ascending
     # strictly ascending exactly when no face uses a point twice (the check check_polygons skipped)
-    if not ((faces[:, 0] < faces[:, 1]) & (faces[:, 1] < faces[:, 2])).all():
+    if not ((faces[0] < faces[1]) & (faces[1] < faces[2])).all():
         return None
-    # the vertices before and after every corner side by side: one gather of (k, 2) rows instead of
-    # two of (k,) (0.8x, measured)
-    around = np.empty((K, 2), dtype=cv.dtype)
-    starts, ends = offsets[:-1], offsets[1:] - 1
-    around[1:, 0] = cv[:-1]
-    around[starts, 0] = cv[ends]
-    around[:-1, 1] = cv[1:]
-    around[ends, 1] = cv[starts]
-    around = np.take(around, stored.ravel(), axis=0).reshape(S, 3, 2)
-    before, after = around[:, :, 0], around[:, :, 1]
-    forward = after[:, 1] == before[:, 0]
-    forward &= after[:, 2] == before[:, 1]
-    forward &= after[:, 0] == before[:, 2]
-    backward = after[:, 2] == before[:, 0]
-    backward &= after[:, 1] == before[:, 2]
-    backward &= after[:, 0] == before[:, 1]
+    before = np.take(next_in_faces(cv, offsets, step=-1), stored)    # (3, S) the vertex before each corner
+    after = np.take(next_in_faces(cv, offsets), stored)              # and after it
+    forward = after[1] == before[0]
+    forward &= after[2] == before[1]
+    forward &= after[0] == before[2]
+    backward = after[2] == before[0]
+    backward &= after[1] == before[2]
+    backward &= after[0] == before[1]
     if not (forward | backward).all():               # not a closed manifold: the general pass says why
         return None
-    del backward
-    start = np.zeros(S, dtype=np.int64)              # the first stored corner: the smallest face
+    del backward, after
+    # the row of RING_ORDERS: the lead's stored corner (0, the smallest face, by default), plus 3
+    # when the ring runs backward; in int8 (S bytes a pass, not 8 S: 0.24x the time, measured)
+    start = np.invert(forward).view(np.int8)
+    start *= 3
+    del forward
     if lead_face is not None:
         wanted = np.asarray(lead_face, dtype=np.int64).ravel()
         if wanted.size == S:                         # faces are distinct: at most one matches
-            start = np.where(faces[:, 2] == wanted, 2, (faces[:, 1] == wanted).astype(np.int64))
-    start[~forward] += 3
-    del forward
-    order = np.take(RING_ORDERS, start, axis=0)      # (S, 3) stored columns in ring order from the lead
+            start += (faces[1] == wanted).view(np.int8)
+            at_last = (faces[2] == wanted).view(np.int8)
+            at_last *= 2
+            start += at_last
+            del at_last
+    # (S, 3) flat indices into the (3, S) tables: stored row RING_ORDERS[start] of column i
+    order = np.take(RING_ORDERS * S, start, axis=0)
     del start
-    order += np.arange(0, 3 * S, 3)[:, None]         # row-local flat indices: cache-friendly gathers
+    order.T[...] += np.arange(S)
     triangle_corners = np.take(stored, order)
-    triangles = np.take(faces, order)
+    triangles = np.take(faces, order).astype(np.int64)
     # the point across edge k of triangle (f_k, f_k+1, f_k+2) is the vertex before p in face f_k
     neighbours = np.take(before, order)
-    del stored, faces, around, before, after, order
+    del stored, faces, before, order
     empty = np.zeros(0, dtype=np.int64)
     return DualTopology(
         triangles=triangles,

@@ -67,7 +67,8 @@ def tangent_plane_points(positions, normals, weights, corners, w=DEFAULT_W,
     f = corners.shape[1]
     out = np.empty((3, f), working_dtype(positions)) if out is None else out
     for block in chunks(f):
-        idx = corners[:, block]
+        # one contiguous intp copy of the block's ids: np.take makes one of any other index, per call
+        idx = np.ascontiguousarray(corners[:, block], dtype=np.intp)
         points = np.take(positions, idx, axis=1) if corner_positions is None else corner_positions[:, :, block]
         corner_normals = np.take(normals, idx, axis=1)
         alpha = normalized_weights(np.take(weights, idx))

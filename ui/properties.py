@@ -43,7 +43,9 @@ class SimplexDualSettings(ConversionOptions, bpy.types.PropertyGroup):
     check_max: FloatProperty(name="Max", precision=4, subtype="PERCENTAGE")
     check_mean: FloatProperty(name="Mean", precision=4, subtype="PERCENTAGE")
     check_rms: FloatProperty(name="RMS", precision=4, subtype="PERCENTAGE")
-    check_samples: IntProperty(name="Samples")
+    check_samples: IntProperty(name="Samples Measured",
+                               description="Samples the last round-trip check measured (above about 30,000 "
+                                           "triangles a part of Metro's, standing for the rest)")
 
 
 class SimplexDualObject(bpy.types.PropertyGroup):
