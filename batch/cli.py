@@ -460,6 +460,26 @@ def scale_exponent(*point_sets):
     return int(np.frexp(largest)[1]) if largest > 0 else 0
 
 
+class CompareProgress:
+    """``compare``'s progress on stderr, 'label: measured k of N samples, elapsed', every ``interval`` s.
+
+    Nothing for a run done within the first interval (a small mesh's compare stays silent); the
+    last line once anything was said."""
+
+    def __init__(self, label, interval=1.0, say=None):
+        self.label, self.interval = label, interval
+        self.say = say or (lambda line: print(line, file=sys.stderr, flush=True))
+        self.start = self.last = time.perf_counter()
+        self.said = False
+
+    def __call__(self, done, total):
+        now = time.perf_counter()
+        if now - self.last < self.interval and not (done == total and self.said):
+            return
+        self.last, self.said = now, True
+        self.say(f"{self.label}: measured {done:,} of {total:,} samples, {now - self.start:.1f} s elapsed")
+
+
 def compare_command(args):
     check_inputs([args.a, args.b])
     check_json_target(args, [args.a, args.b])
@@ -477,7 +497,8 @@ def compare_command(args):
     # ratios are those of the meshes as given) and report the true diagonal.
     k = scale_exponent(A[0], B[0])
     scaled = [(np.ldexp(points, -k), cv, offsets) for points, cv, offsets in (A, B)]
-    summary = surface_distance(*scaled, n_samples=args.samples, sampling=args.sampling)
+    progress = None if args.quiet else CompareProgress(os.path.basename(args.a))
+    summary = surface_distance(*scaled, n_samples=args.samples, sampling=args.sampling, progress=progress)
     summary.pop("vertex_distances")
     summary["diagonal"] = diagonal
     data = {"a": args.a, "b": args.b, **summary}

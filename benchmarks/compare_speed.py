@@ -10,7 +10,8 @@
    max / mean / RMS, and how many samples went to the exact query.
 2. Scale: `compare` end to end (the batch command in this process: both files read,
    Metro's 10 samples per face, the summary) on a 1.3M-triangle mesh against its round trip,
-   with its wall time and the process's peak memory.
+   with its wall time, the process's peak memory (the conversions that made the round trip
+   ran in this process before: "before the compare") and its progress lines on stderr.
 3. PyMeshLab, where it can be imported (it is not a dependency: `pip install --target DIR
    pymeshlab` and PYTHONPATH=DIR): its Hausdorff sampler's mean / RMS / max on the same pair.
 
@@ -79,14 +80,16 @@ def scale(triangles, folder):
         assert cli(["to-simplex", source, "-o", simplex]) == 0
         assert cli(["to-triangles", simplex, "-o", back]) == 0
     before = peak_mib()
-    out = io.StringIO()
+    out, err = io.StringIO(), io.StringIO()
     t = time.perf_counter()
-    with contextlib.redirect_stdout(out):
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         status = cli(["compare", source, back])
     seconds = time.perf_counter() - t
     print(f"compare, {len(F):,} triangles against its round trip: {seconds:.1f} s end to end (exit {status}); "
           f"peak memory {peak_mib():.0f} MiB (before the compare: {before:.0f} MiB)")
     print("  " + out.getvalue().strip())
+    lines = err.getvalue().strip().splitlines()
+    print(f"  {len(lines)} progress lines on stderr" + (f", the last: {lines[-1]}" if lines else ""))
     figures = dict(zip(out.getvalue().split()[0::2], out.getvalue().split()[1::2]))
     return source, back, {k: float(figures[k]) for k in ("max", "mean", "rms")}
 

@@ -36,7 +36,7 @@ import numpy as np
 from .dual_geometry import TANGENT_PLANES, simplex_points, triangulation_points
 from .dual_topology import DualTopology
 from .geometry import norm, triangle_cross
-from .nearest import CorrespondingSurface
+from .nearest import CorrespondingSurface, blocks
 from .refine import refine_triangulation
 from .tangent_planes import DEFAULT_W
 from .topology import face_offsets_of_triangles
@@ -55,6 +55,7 @@ MIN_SAMPLES = 100_000
 # 0.4 % (within 1.8 % at 20,000); at 327,680 triangles 0.8 s instead of 2.2 s. Meshes under about
 # 30,000 triangles have fewer samples than this: they are measured in full.
 CHECK_SAMPLES = 250_000
+QUERY_BLOCK = 1 << 16  # samples per call of the nearest-point query on the general path
 
 
 def bounding_box_diagonal(points):
@@ -104,8 +105,13 @@ def folded_points(V, F, triangle, u, v):
     (a draw beyond the diagonal u + v = 1 folded back inside); ``u``, ``v`` are overwritten."""
     flip = u + v > 1.0
     u[flip], v[flip] = 1.0 - u[flip], 1.0 - v[flip]
-    a, b, c = (V[F[triangle, k]] for k in range(3))
-    return a + u[:, None] * (b - a) + v[:, None] * (c - a)
+    # A block at a time into one array (each point is its own): the corners of every point at
+    # once were three (s, 3) arrays and their differences, 2 GB at 13M area samples.
+    points = np.empty((triangle.size, 3), dtype=np.result_type(V, u, v))
+    for block in blocks(triangle.size, QUERY_BLOCK):
+        a, b, c = (V[F[triangle[block], k]] for k in range(3))
+        points[block] = a + u[block, None] * (b - a) + v[block, None] * (c - a)
+    return points
 
 
 def carried_counts(expected):
@@ -158,13 +164,28 @@ class MetroSamples:
         """Whether only some of Metro's edge and face samples are here (``edge_sample`` is set)."""
         return self.edge_sample is not None
 
+    def __post_init__(self):
+        # Where each edge's samples begin in Metro's edge sequence (k,): once, not once a block
+        # (a cumulative sum of every edge's count per block was 0.5 s at 1.3M triangles).
+        object.__setattr__(self, "_edge_first", np.cumsum(self.edge_counts) - self.edge_counts)
+
     def edge_points(self, block=slice(None)):
         """(e_block, 3) the edge samples of ``block`` (a slice of the edge samples)."""
+        return self.edge_points_transposed(block).T
+
+    def edge_points_transposed(self, block=slice(None)):
+        """(3, e_block) the edge samples of ``block``, coordinate rows (C-contiguous: what the
+        local search computes with; :meth:`edge_points` is its transpose, value for value)."""
         edge = self.edge_of_sample[block]
-        first = np.cumsum(self.edge_counts) - self.edge_counts
-        index = np.arange(self.n_edge_samples)[block] if self.edge_sample is None else self.edge_sample[block]
-        rank = index - first[edge] + 1                                                # 1 … count
-        return self.edge_start[edge] + self.edge_step[edge] * (rank / (self.edge_counts[edge] + 1))[:, None]
+        if self.edge_sample is None:
+            index = np.arange(*block.indices(self.n_edge_samples))          # this block's ranks only
+        else:
+            index = self.edge_sample[block]
+        rank = index - self._edge_first[edge] + 1                                     # 1 … count
+        fraction = rank / (self.edge_counts[edge] + 1)
+        # start + step * fraction, coordinate by coordinate: the same products and sums as on
+        # (e, 3) rows, made in the layout the search reads.
+        return np.take(self.edge_start.T, edge, axis=1) + np.take(self.edge_step.T, edge, axis=1) * fraction
 
     def weights(self, measured_vertices):
         """(s,) how many of Metro's samples each sample stands for, in the order vertices (the
@@ -208,6 +229,11 @@ def one_in_every(n, stride, rng):
     return start + np.floor(rng.random(start.size) * np.minimum(stride, n - start)).astype(np.int64)
 
 
+def index_dtype(n):
+    """np.int32 when every index into range(n) fits in it, else np.int64."""
+    return np.int32 if n <= np.iinfo(np.int32).max else np.int64
+
+
 def metro_sample_sites(V, F, n_samples, seed=0, measured=None, edges=None, whole_around=None):
     """Metro's samples of triangles F (m, 3) over V (n, 3), with where each was taken.
 
@@ -246,7 +272,10 @@ def metro_sample_sites(V, F, n_samples, seed=0, measured=None, edges=None, whole
         keys = np.unique(np.minimum(pairs[:, 0], pairs[:, 1]).astype(np.int64) * n
                          + np.maximum(pairs[:, 0], pairs[:, 1]))
         edges = np.stack([keys // n, keys % n], axis=1)
-    start, step = V[edges[:, 0]], V[edges[:, 1]] - V[edges[:, 0]]
+    # (k, 3) edge starts and steps held as (3, k) rows (``.T``), the layout edge samples are made in.
+    Vt = np.ascontiguousarray(V.T)
+    start_t = np.take(Vt, edges[:, 0], axis=1)
+    start, step = start_t.T, (np.take(Vt, edges[:, 1], axis=1) - start_t).T
     per_edge = carried_counts(np.linalg.norm(step, axis=1) * np.sqrt(left / total_area))
     n_edge = int(per_edge.sum())
     left = max(left - vertices.size - n_edge, 0)  # Metro subtracts its vertex samples twice; so do we
@@ -254,8 +283,9 @@ def metro_sample_sites(V, F, n_samples, seed=0, measured=None, edges=None, whole
     n_face = int(per_face.sum())
     stride = 1 if measured is None else max(1, -(-(n_edge + n_face) // max(int(measured), 1)))
     if stride == 1:
-        edge = np.repeat(np.arange(len(edges)), per_edge)
-        triangle = np.repeat(np.arange(len(F)), per_face)
+        # int32 element indices where they fit (half the memory of 10 samples a face; the same indices).
+        edge = np.repeat(np.arange(len(edges), dtype=index_dtype(len(edges))), per_edge)
+        triangle = np.repeat(np.arange(len(F), dtype=index_dtype(len(F))), per_face)
         return MetroSamples(V[vertices], vertices, start, step, edges, per_edge, edge,
                             uniform_points(V, F, triangle, rng), triangle)
     # The draws of every face sample, as the full set makes them, before any other use of rng.
@@ -279,7 +309,7 @@ def metro_samples(V, F, n_samples, seed=0):
     return sites.points, sites.n_vertices
 
 
-def distance_summary(distances, diagonal, extremes=(), weights=None):
+def distance_summary(distances, diagonal, extremes=(), weights=None, overwrite=False):
     """min / max / mean / rms of sample ``distances`` as ratios of ``diagonal``.
 
     Mean and RMS weigh every sample alike, or by ``weights`` (s,) when given (how many
@@ -288,25 +318,38 @@ def distance_summary(distances, diagonal, extremes=(), weights=None):
     diagonal first, so the squares of the RMS neither overflow (1e30) nor underflow
     (1e-30): the ratios are the same at any finite scale. Refuses a zero or non-finite
     diagonal (MeshError ``zero_size``): distances relative to it mean nothing.
+    ``overwrite``: ``distances`` (a float64 array) may be overwritten by the ratios and their
+    squares (no copy of a 12M-sample array; the same numbers).
     """
     if not (np.isfinite(diagonal) and diagonal > 0):
         from .errors import MeshError
 
         raise MeshError("zero_size", f"the mesh's bounding-box diagonal is {diagonal}, so distances relative "
                         f"to it are undefined")
-    ratio = np.asarray(distances, dtype=np.float64) / diagonal
-    every = np.concatenate([ratio, np.asarray(extremes, dtype=np.float64) / diagonal])
+    distances = np.asarray(distances, dtype=np.float64)
+    if overwrite and distances.flags.writeable:
+        ratio = np.divide(distances, diagonal, out=distances)
+    else:
+        ratio = distances / diagonal
+    extremes = np.asarray(extremes, dtype=np.float64) / diagonal
+    # The min and max of the samples and the extremes together, without concatenating them.
+    parts = [part for part in (ratio, extremes) if part.size] or [ratio]
+    low = float(np.min([part.min() for part in parts]))                  # NaN as np.min would have it
+    high = float(np.max([part.max() for part in parts]))
     if weights is None:
-        mean, mean_square = ratio.mean(), np.mean(ratio * ratio)
+        mean = ratio.mean()
+        mean_square = np.multiply(ratio, ratio, out=ratio).mean()               # ratio is ours now
     else:
         weights = np.asarray(weights, dtype=np.float64)
-        mean, mean_square = (np.dot(weights, ratio) / weights.sum(), np.dot(weights, ratio * ratio) / weights.sum())
+        total = weights.sum()
+        mean = np.dot(weights, ratio) / total
+        mean_square = np.dot(weights, np.multiply(ratio, ratio, out=ratio)) / total
     return {
-        "min": float(every.min()),
-        "max": float(every.max()),
+        "min": low,
+        "max": high,
         "mean": float(mean),
         "rms": float(np.sqrt(mean_square)),
-        "samples": int(every.size),
+        "samples": int(ratio.size + extremes.size),
         "diagonal": float(diagonal),
     }
 
@@ -337,6 +380,13 @@ def same_connectivity(A, B):
     return (len(A[0]) == len(B[0]) and np.array_equal(A[1], B[1]) and np.array_equal(A[2], B[2]))
 
 
+def shifted_progress(progress, offset, total):
+    """``progress(done, total)`` of a part whose samples start at ``offset`` of ``total``; None for None."""
+    if progress is None:
+        return None
+    return lambda done, _part_total: progress(offset + done, total)
+
+
 def surface_distance(A, B, distance_to_b=None, n_samples=None, seed=0, sampling=METRO, progress=None, local=None,
                      measured=None):
     """Distance from surface A to surface B, each (points, corner_verts, face_offsets).
@@ -349,7 +399,8 @@ def surface_distance(A, B, distance_to_b=None, n_samples=None, seed=0, sampling=
     ``distance_to_b``, which is then required (``local=False`` forces that path). ``sampling``: ``METRO`` (the Metro tool's
     samples, default budget 10 per face of the larger mesh) or ``AREA`` (area-uniform;
     default max(10 per face of A, 100 000)). ``progress(done, total)``: called as blocks
-    of samples are measured (local search). Returns the summary of
+    of samples are measured (``METRO``: done and total count every sample, the vertices'
+    first; ``AREA``: the local search's face samples). Returns the summary of
     :func:`distance_summary` (ratios of the bounding-box diagonal of A's face vertices)
     plus ``vertex_distances`` (n_A,), each A vertex's distance to B (NaN for A's loose
     vertices in the local search). Loose vertices of A are not sampled.
@@ -391,20 +442,36 @@ def surface_distance(A, B, distance_to_b=None, n_samples=None, seed=0, sampling=
         sites = metro_sample_sites(VA, triangles, budget, seed, measured,
                                    edges=None if search is None else search.unique_edges(),
                                    whole_around=whole_around)
+        # Every sample's distance in one array, in Metro's order, filled in place (at 1.3M triangles
+        # 12.6M samples: each concatenated copy was 100 MB at the peak). Metro's first samples are
+        # A's vertices, whose distances are already known.
+        n_used, n_edge = int(used.sum()), sites.n_edge_samples
+        distances = np.empty(n_used + n_edge + len(sites.face_points))
+        distances[:n_used] = vertex_d[used]
         if search is None:
-            rest_d = distance_to_b(np.concatenate([sites.edge_points(), sites.face_points]))
+            # A block at a time (each point's distance is its own): progress, and no list of every
+            # point at once for a per-point query.
+            for block in blocks(distances.size - n_used, QUERY_BLOCK):
+                edge_part = slice(min(block.start, n_edge), min(block.stop, n_edge))
+                face_part = slice(max(block.start - n_edge, 0), max(block.stop - n_edge, 0))
+                points = np.concatenate([sites.edge_points(edge_part), sites.face_points[face_part]])
+                distances[n_used + block.start:n_used + block.stop] = distance_to_b(points)
+                if progress:
+                    progress(n_used + block.stop, distances.size)
         else:
-            rest_d = np.concatenate([search.on_edges(sites), search.on_triangles(sites.face_points,
-                                                                                  sites.triangle_of_sample)])
-        # Metro's first samples are A's vertices, whose distances are already known.
-        weights = sites.weights(int(used.sum()))
-        summary = distance_summary(np.concatenate([vertex_d[used], rest_d]), diagonal, weights=weights)
+            # Progress over every sample of the measurement (vertices, edges, faces), not per part.
+            search.progress = shifted_progress(progress, n_used, distances.size)
+            search.on_edges(sites, out=distances[n_used:n_used + n_edge])
+            search.progress = shifted_progress(progress, n_used + n_edge, distances.size)
+            search.on_triangles(sites.face_points, sites.triangle_of_sample, out=distances[n_used + n_edge:])
+        weights = sites.weights(n_used)
+        summary = distance_summary(distances, diagonal, weights=weights, overwrite=True)
         if weights is not None:
             summary["represented"] = int(round(weights.sum()))
     else:
         samples, triangle = sample_surface(VA, triangles, n_samples, seed)
         distances = distance_to_b(samples) if search is None else search.on_triangles(samples, triangle)
-        summary = distance_summary(distances, diagonal, extremes=vertex_d[used])
+        summary = distance_summary(distances, diagonal, extremes=vertex_d[used], overwrite=search is not None)
     summary["sampling"] = sampling
     summary["vertex_distances"] = vertex_d
     return summary

@@ -26,7 +26,13 @@ import numpy as np
 
 from .geometry import cross, dot
 
-BLOCK = 1 << 18  # samples per block: bounds the temporaries to about 100 MB at any mesh size
+# Samples per block. Small blocks keep every temporary small enough for the allocator to reuse
+# (at 1 << 18 a candidate's (16, s) gather was a fresh 33 MB mapping each time, first touches at
+# every block) and near the cache: at 1.3M triangles the edge samples took 3.9 s at 1 << 18,
+# 2.7 s at 1 << 15. The numbers do not depend on it: every sample is measured on its own.
+BLOCK = 1 << 15
+VERTEX_BLOCK = 1 << 13   # vertices per block of :meth:`CorrespondingSurface.at_vertices` (~6 ring entries each)
+TABLE_BLOCK = 1 << 15    # triangles per block of the per-triangle tables
 
 
 def point_triangle_distances(p, a, b, c):
@@ -121,8 +127,24 @@ def triangle_table(points, triangles):
 
     Rows: corner a (3), edges e0 = b - a (3) and e1 = c - a (3), the unit normal (3), the
     Gram entries e0.e0, e0.e1, e1.e1 and 1 / det (4; det 0 for a degenerate triangle).
+    Made ``TABLE_BLOCK`` triangles at a time into the one table (the same numbers: every row
+    is per triangle), so that the temporaries stay small (at 1.3M triangles the table at
+    once was 1.2 s and 400 MB of temporaries, a block at a time 0.3 s).
     """
-    a, b, c = (np.ascontiguousarray(points[triangles[:, k]].T) for k in range(3))
+    points_t = np.ascontiguousarray(np.asarray(points).T)
+    table = np.empty((16, len(triangles)), dtype=np.result_type(points_t.dtype, np.float16))
+    for block in blocks(len(triangles), TABLE_BLOCK):
+        fill_triangle_table(table[:, block], *corner_rows(points_t, triangles[block]))
+    return table
+
+
+def corner_rows(points_t, triangles):
+    """The (3, m) coordinate rows of corners 0, 1, 2 of (m, 3) triangles over (3, n) points."""
+    return tuple(np.take(points_t, triangles[:, k], axis=1) for k in range(3))
+
+
+def fill_triangle_table(rows, a, b, c):
+    """Write :func:`triangle_table`'s (16, m) ``rows`` of triangles with corners a, b, c (3, m)."""
     e0, e1 = b - a, c - a
     normal = cross(e0, e1)
     length = np.sqrt(dot(normal, normal))
@@ -130,7 +152,9 @@ def triangle_table(points, triangles):
     det = d00 * d11 - d01 * d01
     with np.errstate(divide="ignore"):
         inverse = np.where(length > 0, 1.0 / np.where(det > 0, det, 1.0), 0.0)
-    return np.concatenate([a, e0, e1, normal / np.where(length > 0, length, np.inf), [d00, d01, d11, inverse]])
+    rows[0:3], rows[3:6], rows[6:9] = a, e0, e1
+    rows[9:12] = normal / np.where(length > 0, length, np.inf)
+    rows[12], rows[13], rows[14], rows[15] = d00, d01, d11, inverse
 
 
 def projected_distances(p, rows, with_edges):
@@ -166,10 +190,20 @@ def nearest_among(points, candidates, table, with_edges=True):
     table: :func:`triangle_table` of the surface searched; ``with_edges`` as in
     :func:`projected_distances`.
     """
-    pt = np.ascontiguousarray(points.T)
-    best = np.full(len(points), np.inf)
-    inside = np.zeros(len(points), dtype=bool)
-    for column in candidates.T:
+    return nearest_among_rows(np.ascontiguousarray(points.T), candidates, table, with_edges)
+
+
+def nearest_among_rows(pt, candidates, table, with_edges=True):
+    """:func:`nearest_among` of points given as (3, s) coordinate rows ``pt``."""
+    if candidates.shape[1] == 0:
+        return np.full(pt.shape[1], np.inf), np.zeros(pt.shape[1], dtype=bool)
+    columns = iter(candidates.T)
+    # The first candidate's answer as it is (what ``d < inf`` would keep of it: all but inf and NaN).
+    best, inside = projected_distances(pt, np.take(table, next(columns), axis=1), with_edges)
+    unknown = ~(best < np.inf)
+    if unknown.any():
+        best[unknown], inside[unknown] = np.inf, False
+    for column in columns:
         d, within = projected_distances(pt, np.take(table, column, axis=1), with_edges)
         nearer = d < best
         best[nearer], inside[nearer] = d[nearer], within[nearer]
@@ -186,9 +220,18 @@ def normals_and_altitudes(points, triangles):
 
     The normals are :func:`triangle_table`'s rows 9:12 and the altitudes :func:`shortest_altitudes`,
     value for value, from one gather of the corners (what the local search needs of the sampled
-    surface).
+    surface); ``TABLE_BLOCK`` triangles at a time, as :func:`triangle_table`.
     """
-    a, b, c = (np.ascontiguousarray(points[triangles[:, k]].T) for k in range(3))
+    points_t = np.ascontiguousarray(np.asarray(points).T)
+    dtype = np.result_type(points_t.dtype, np.float16)
+    normals, altitudes = np.empty((3, len(triangles)), dtype=dtype), np.empty(len(triangles), dtype=dtype)
+    for block in blocks(len(triangles), TABLE_BLOCK):
+        normals[:, block], altitudes[block] = block_normals_and_altitudes(*corner_rows(points_t, triangles[block]))
+    return normals, altitudes
+
+
+def block_normals_and_altitudes(a, b, c):
+    """:func:`normals_and_altitudes` of triangles with corners a, b, c (3, m)."""
     e0, e1 = b - a, c - a
     normal = cross(e0, e1)
     double_area = np.sqrt(dot(normal, normal))
@@ -253,12 +296,18 @@ class CorrespondingSurface:
         self.points = np.asarray(points, dtype=np.float64)
         reference = np.asarray(reference, dtype=np.float64)
         self.neighbourhoods = TriangleNeighbourhoods.of(triangles, len(self.points))
-        self.table = triangle_table(self.points, self.neighbourhoods.triangles)
-        # A triangle that turned in the round trip may have folded over its neighbours' samples:
-        # no vouching there. Its trust is its shortest altitude in A, or 0 when it turned.
-        reference_normals, altitude = normals_and_altitudes(reference, self.neighbourhoods.triangles)
-        turned = dot(reference_normals, self.table[9:12]) < np.cos(self.MAX_TURN)
-        self.altitude = np.where(turned, 0.0, altitude)
+        triangles = self.neighbourhoods.triangles
+        self.table = np.empty((16, len(triangles)))
+        self.altitude = np.empty(len(triangles))
+        points_t, reference_t = np.ascontiguousarray(self.points.T), np.ascontiguousarray(reference.T)
+        for block in blocks(len(triangles), TABLE_BLOCK):       # B's table and A's trust, block by block
+            rows = self.table[:, block]
+            fill_triangle_table(rows, *corner_rows(points_t, triangles[block]))
+            # A triangle that turned in the round trip may have folded over its neighbours' samples:
+            # no vouching there. Its trust is its shortest altitude in A, or 0 when it turned.
+            reference_normals, altitude = block_normals_and_altitudes(*corner_rows(reference_t, triangles[block]))
+            turned = dot(reference_normals, rows[9:12]) < np.cos(self.MAX_TURN)
+            self.altitude[block] = np.where(turned, 0.0, altitude)
         self.exact, self.progress = exact, progress
         self.exact_queries = 0  # samples sent to ``exact`` (for the record)
         self._edges = None      # (edges, sides) of :meth:`unique_edges`, once asked for
@@ -278,41 +327,45 @@ class CorrespondingSurface:
         327,680 triangles, whose first touches cost more than blocks that stay in memory
         already touched."""
         out = np.empty(len(vertices))
-        for block in blocks(len(vertices), BLOCK // 8):  # about 6 ring entries a vertex
-            out[block] = self._at_vertices(sample_points[block], vertices[block])
+        for block in blocks(len(vertices), VERTEX_BLOCK):
+            out[block] = self._at_vertices(np.ascontiguousarray(sample_points[block].T), vertices[block])
         return out
 
-    def _at_vertices(self, sample_points, vertices):
+    def _at_vertices(self, pt, vertices):
         counts, slots = ring_slots(vertices, self.neighbourhoods)
         triangle = self.neighbourhoods.ring[slots]
         sample = np.repeat(np.arange(len(vertices)), counts)
-        entry_d, entry_inside = nearest_among(sample_points[sample], triangle[:, None], self.table, self.exact is None)
+        entry_d, entry_inside = nearest_among_rows(np.take(pt, sample, axis=1), triangle[:, None], self.table,
+                                                   self.exact is None)
         d = ring_minimum(entry_d, counts)
         # Inside where the ring triangle that gives the minimum has the sample's projection inside.
         at_minimum = entry_inside & (entry_d == np.repeat(d, counts))
         inside = ring_minimum(np.where(at_minimum, 0.0, 1.0), counts, fill=1.0) == 0.0
         home = self.neighbourhoods.ring[self.neighbourhoods.ring_offsets[vertices]]
-        return self._vouch(sample_points, d, inside, ring_minimum(self.altitude[triangle], counts), home)
+        return self._vouch(pt, d, inside, ring_minimum(self.altitude[triangle], counts), home)
 
-    def on_edges(self, sites):
+    def on_edges(self, sites, out=None):
         """(e,) distances of the edge samples of ``sites`` (:class:`.measurement.MetroSamples`),
-        made and measured a block at a time."""
+        made and measured a block at a time; into ``out`` (e,) when given."""
         if self._edges is not None and sites.edges is self._edges[0]:
             sides = self._edges[1]                                          # (k, 2), once per edge
         else:
             sides = self.neighbourhoods.edge_sides(sites.edges)
-        out = np.empty(sites.n_edge_samples)
+        trust = self.altitude[sides].min(axis=1)                # per edge, not per sample: the same minima
+        out = np.empty(sites.n_edge_samples) if out is None else out
         for block in blocks(sites.n_edge_samples):
-            out[block] = self._measure(sites.edge_points(block), sides[sites.edge_of_sample[block]])
+            edge = sites.edge_of_sample[block]
+            out[block] = self._measure(sites.edge_points_transposed(block), sides[edge], trust[edge])
             self._report(block.stop, out.size)
         return out
 
-    def on_triangles(self, sample_points, triangles):
-        """(f,) distances of samples taken on A's triangles (f,): the triangle and those across its edges."""
-        home = self.neighbourhoods.neighbours[triangles]
-        out = np.empty(len(sample_points))
+    def on_triangles(self, sample_points, triangles, out=None):
+        """(f,) distances of samples taken on A's triangles (f,): the triangle and those across its
+        edges; into ``out`` (f,) when given."""
+        out = np.empty(len(sample_points)) if out is None else out
         for block in blocks(len(sample_points)):
-            out[block] = self._measure(sample_points[block], home[block])
+            home = self.neighbourhoods.neighbours[triangles[block]]
+            out[block] = self._measure(np.ascontiguousarray(sample_points[block].T), home)
             self._report(block.stop, out.size)
         return out
 
@@ -320,29 +373,33 @@ class CorrespondingSurface:
         if self.progress:
             self.progress(done, total)
 
-    def _measure(self, sample_points, home):
-        d, inside = nearest_among(sample_points, home, self.table, self.exact is None)
-        return self._vouch(sample_points, d, inside, self.altitude[home].min(axis=1), home[:, 0])
+    def _measure(self, pt, home, trust=None):
+        """(s,) distances of samples (3, s) ``pt`` with their home triangles (s, k); ``trust`` (s,)
+        the smallest altitude among each sample's home triangles, when known."""
+        d, inside = nearest_among_rows(pt, home, self.table, self.exact is None)
+        trust = self.altitude[home].min(axis=1) if trust is None else trust
+        return self._vouch(pt, d, inside, trust, home[:, 0])
 
-    def _vouch(self, sample_points, d, inside, altitude, home):
+    def _vouch(self, pt, d, inside, altitude, home):
         """``d`` where its nearest point is inside a home triangle and it is small next to them;
         else the wider search around the home triangle's vertices, and where even that
-        cannot vouch, the exact query."""
+        cannot vouch, the exact query. ``pt``: the samples, (3, s)."""
         doubtful = np.flatnonzero(~(inside & (d <= self.TRUST * altitude)))
         if doubtful.size == 0:
             return d
         d = d.copy()
-        d[doubtful], sure = self._wide(sample_points[doubtful], home[doubtful])
-        unsure = doubtful[~sure]
+        doubtful_points = np.take(pt, doubtful, axis=1)
+        d[doubtful], sure = self._wide(doubtful_points, home[doubtful])
+        unsure = np.flatnonzero(~sure)
         if unsure.size and self.exact is not None:
-            d[unsure] = self.exact(sample_points[unsure])
+            d[doubtful[unsure]] = self.exact(np.ascontiguousarray(doubtful_points[:, unsure].T))
             self.exact_queries += unsure.size
         return d
 
-    def _wide(self, sample_points, home):
+    def _wide(self, pt, home):
         """(distance (q,), vouched (q,) bool) over every triangle around the vertices of each
         sample's ``home`` triangle (q,), edges included: vouched where the distance is small
-        next to all of them."""
+        next to all of them. ``pt``: the samples, (3, q)."""
         near = self.neighbourhoods
         corners = near.triangles[home]                                   # (q, 3)
         entries = [ring_slots(corners[:, k], near) for k in range(3)]
@@ -351,6 +408,7 @@ class CorrespondingSurface:
         order = np.argsort(sample, kind="stable")                       # group the three rings by sample
         sample, triangle = sample[order], triangle[order]
         counts = np.bincount(sample, minlength=len(home))
-        entry_d, _ = nearest_among(sample_points[sample], triangle[:, None], self.table, with_edges=True)
+        entry_d, _ = nearest_among_rows(np.take(pt, sample, axis=1), triangle[:, None], self.table,
+                                        with_edges=True)
         d = ring_minimum(entry_d, counts)
         return d, d <= self.TRUST * ring_minimum(self.altitude[triangle], counts)

@@ -9,7 +9,7 @@ import numpy as np
 
 from simplex_dual.core.generators import icosphere
 from simplex_dual.core.nearest import (
-    BLOCK,
+    VERTEX_BLOCK,
     CorrespondingSurface,
     TriangleNeighbourhoods,
     blocks,
@@ -73,7 +73,7 @@ def test_normals_and_altitudes_are_the_tables_and_shortest_altitudes_value_for_v
 
 def test_the_vertex_search_a_block_at_a_time_is_the_search_at_once():
     V, F = icosphere(6)                                                  # 40,962 vertices: two blocks
-    assert len(V) > BLOCK // 8
+    assert len(V) > VERTEX_BLOCK
     W = V * (1 + 1e-3 * np.sin(7 * V[:, 0]))[:, None]
     search = CorrespondingSurface(W, F, V)
     every = np.arange(len(V))
