@@ -35,9 +35,11 @@ from .errors import MeshError, refuse_if
 from .topology import (
     check_polygons,
     check_repeated_vertices,
+    check_vertex_indices,
     corner_step,
     face_offsets_of_triangles,
     half_edges,
+    index_array,
     next_in_faces,
     vertex_rings,
 )
@@ -129,8 +131,22 @@ class DualTopology:
         m = F.shape[0]
         n = int(F.max()) + 1 if n_vertices is None else int(n_vertices)
         offsets = face_offsets_of_triangles(m)
-        corner_verts, _ = check_polygons(F.ravel(), offsets, n, widen=False)   # int32 stays int32
-        he = half_edges(corner_verts, offsets, n, corner_edge=corner_edge)
+        # int32 stays int32 (index_array); the offsets are our own (no face size to check). A triangle
+        # repeats a vertex exactly when one of its corners has the vertex of the next one: one
+        # contiguous compare with the next vertices the twins need anyway (not three strided ones).
+        corner_verts = index_array(F.ravel())
+        check_vertex_indices(corner_verts, offsets, n)
+        next_vertices = next_in_faces(corner_verts, offsets)
+        repeats = corner_verts == next_vertices
+        if repeats.any():
+            refuse_if(repeats.reshape(m, 3).any(axis=1), "degenerate_faces", "faces that use the same vertex twice",
+                      "FACE")
+        del repeats
+        if corner_edge is None:   # the sort builds its keys in place of the next vertices: its own copy
+            del next_vertices     # (not held as well: a (3m,) array more at its peak)
+            next_vertices = None
+        he = half_edges(corner_verts, offsets, n, corner_edge=corner_edge, next_vertices=next_vertices)
+        del next_vertices
         rings = vertex_rings(corner_verts, he, n)
 
         used = rings.valence > 0

@@ -179,7 +179,12 @@ def normalized_weights(raw):
     """(L, f) non-negative weights -> columns summing to 1 (uniform where a column sums to 0)."""
     column_sum = raw.sum(axis=0)
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(column_sum > 0, raw / column_sum, 1.0 / raw.shape[0])
+        alpha = raw / column_sum
+    # the uniform weights only where needed (rarely): one (L, f) pass less than np.where, same values
+    unset = ~(column_sum > 0)
+    if unset.any():
+        alpha[:, unset] = 1.0 / raw.shape[0]
+    return alpha
 
 
 def tangential_sharpening(centroids, normals, neighbour_means, sharpen=DEFAULT_SHARPEN):

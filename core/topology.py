@@ -158,13 +158,20 @@ def check_polygons(corner_verts, face_offsets, n_vertices, *, widen=True, repeat
         raise MeshError("malformed", "face offsets do not cover the corner array", (), "FACE")
     sizes = np.diff(face_offsets)
     refuse_if(sizes < 3, "degenerate_faces", "faces with fewer than 3 corners", "FACE")
+    check_vertex_indices(corner_verts, face_offsets, n_vertices)
+    if repeats:
+        check_repeated_vertices(corner_verts, face_offsets)
+    return corner_verts, face_offsets
+
+
+def check_vertex_indices(corner_verts, face_offsets, n_vertices):
+    """Refuse (``bad_indices``, naming the faces) corners whose vertex is outside ``range(n_vertices)``;
+    ``face_offsets`` well formed. The part of :func:`check_polygons` that a caller with offsets of its
+    own (:meth:`.DualTopology.from_triangles`) needs."""
     if corner_verts.size and (corner_verts.min() < 0 or corner_verts.max() >= n_vertices):
         bad = np.flatnonzero((corner_verts < 0) | (corner_verts >= n_vertices))
         faces = np.searchsorted(face_offsets, bad, side="right") - 1
         refuse_if(np.unique(faces), "bad_indices", "faces with vertex indices out of range", "FACE")
-    if repeats:
-        check_repeated_vertices(corner_verts, face_offsets)
-    return corner_verts, face_offsets
 
 
 def check_repeated_vertices(corner_verts, face_offsets):
@@ -209,7 +216,7 @@ def corner_cycles(face_offsets):
 
 
 def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True, with_edges=False,
-               corner_edge=None):
+               corner_edge=None, next_vertices=None):
     """Build :class:`HalfEdges` for a validated polygon mesh.
 
     With ``require_manifold`` (default), refuses edges used by more than two faces
@@ -225,12 +232,17 @@ def half_edges(corner_verts, face_offsets, n_vertices, *, require_manifold=True,
     ``corner_edge`` (k,) int, optional: the edge of every corner when the caller already
     knows them (Blender stores them as ``.corner_edge``); twins are then paired in
     O(k) without the sort. Not combinable with ``with_edges``.
+    ``next_vertices`` (k,) optional: :func:`next_in_faces` of ``corner_verts`` when the caller has
+    it (not modified; without ``corner_edge`` the sort builds its keys in a copy).
     """
     k = corner_verts.size
     # Triangles: no cycles at all (arithmetic, see HalfEdges); other faces: built once, kept.
     cycles = None if is_all_triangles(face_offsets, k) else corner_cycles(face_offsets)
     src = corner_verts
-    dst = next_in_faces(corner_verts, face_offsets) if cycles is None else np.take(corner_verts, cycles[1])
+    if next_vertices is not None:
+        dst = next_vertices if corner_edge is not None else next_vertices.copy()
+    else:
+        dst = next_in_faces(corner_verts, face_offsets) if cycles is None else np.take(corner_verts, cycles[1])
     if corner_edge is not None:
         if with_edges:
             raise ValueError("with_edges builds the edges itself; do not pass corner_edge with it")
@@ -372,27 +384,38 @@ def twins_from_corner_edges(src, dst, corner_edge, require_manifold=True):
         # no bincount is needed. Scratch in int32 below 2**31 corners (the sum is int64): 150
         # MiB instead of 210 at the peak of 6 million corners.
         index_type = np.int32 if k < 2 ** 31 else np.int64
-        corner = np.arange(k, dtype=index_type)
-        first = np.empty(n_edges, dtype=index_type)
-        first[corner_edge[::-1]] = corner[::-1]
-        last = np.empty(n_edges, dtype=index_type)
-        last[corner_edge] = corner
-        gathered = np.take(first, corner_edge)
-        at_an_end = gathered == corner
         # the twin in int32 too when first + last fits (below 2**30 corners): the ring walk that
         # follows reads it max-valence times (vertex_rings 0.8x with int32 twins, measured)
-        twin = gathered.astype(np.int32 if 2 * k < 2 ** 31 else np.int64)
+        twin_type = np.int32 if 2 * k < 2 ** 31 else np.int64
+        # One intp copy of the edge ids for the two scatters and two gathers: numpy scatters through
+        # int32 indices converting them piecewise, and np.take copies a non-intp index per call
+        # (the four 0.6x the time with the copy, measured at 983,040 corners). The copy (8 bytes a
+        # corner) is held here only, below the conversion's peak (to_simplex's at 3.9 million corners
+        # unchanged, measured).
+        edge = corner_edge.astype(np.intp, copy=False)
+        corner = np.arange(k, dtype=index_type)
+        first = np.empty(n_edges, dtype=index_type)
+        first[edge[::-1]] = corner[::-1]
+        last = np.empty(n_edges, dtype=index_type)
+        last[edge] = corner
+        twin = np.take(first, edge).astype(twin_type, copy=False)
         del first
-        np.take(last, corner_edge, out=gathered)
-        del last
+        at_an_end = twin == corner
+        gathered = np.take(last, edge)
+        del last, edge
         at_an_end |= gathered == corner
         twin += gathered
         del gathered
         twin -= corner
         paired = twin != corner
-        if at_an_end.all() and (np.take(src, twin) == dst)[paired].all():   # all opposite: a consistent manifold
-            twin[~paired] = -1
-            return twin
+        if at_an_end.all():
+            opposite = src[twin] == dst          # fancy indexing: no widened copy of the int32 twins
+            closed = bool(paired.all())          # (then no masks over the corners)
+            if opposite.all() if closed else opposite[paired].all():   # a consistent manifold
+                if not closed:
+                    twin[~paired] = -1
+                return twin
+            del opposite
         del twin, paired, at_an_end
     corner_edge = corner_edge.astype(np.int64, copy=False)
     corners_per_edge = np.bincount(corner_edge, minlength=n_edges)
@@ -447,13 +470,16 @@ def vertex_rings(corner_verts, he, n_vertices):
     A vertex whose walk ends before visiting all its corners has a second fan.
     """
     k = corner_verts.size
-    valence = np.bincount(corner_verts, minlength=n_vertices)
+    # one intp copy of the vertex ids for the bincount and the start scatter: both convert int32
+    # indices piecewise (0.8x the two with the copy, measured at 983,040 corners)
+    vertex = corner_verts.astype(np.intp, copy=False)
+    valence = np.bincount(vertex, minlength=n_vertices)
     offsets = np.zeros(n_vertices + 1, dtype=np.int64)
     np.cumsum(valence, out=offsets[1:])
     successor = next_in_faces(he.twin, he.face_offsets, step=-1)   # twin[prev_corner]
 
     chain_starts = np.flatnonzero(he.twin < 0)
-    starts_per_vertex = np.bincount(corner_verts[chain_starts], minlength=n_vertices)
+    starts_per_vertex = np.bincount(vertex[chain_starts], minlength=n_vertices)
     refuse_if(starts_per_vertex > 1, "non_manifold_vertices",
               "vertices where separate fans of faces meet", "VERT")
     is_boundary = starts_per_vertex == 1
@@ -461,15 +487,18 @@ def vertex_rings(corner_verts, he, n_vertices):
     # corner ids in the twins' type (int32 from Blender's corner edges): half the bytes per step
     corner_type = successor.dtype if successor.dtype == np.int32 else np.int64
     start = np.empty(n_vertices, dtype=corner_type)
-    start[corner_verts] = np.arange(k, dtype=corner_type)   # any corner starts a closed ring
-    start[corner_verts[chain_starts]] = chain_starts        # an open one starts at its boundary
+    start[vertex] = np.arange(k, dtype=corner_type)   # any corner starts a closed ring
+    start[vertex[chain_starts]] = chain_starts        # an open one starts at its boundary
+    del vertex
 
     ring = np.empty(k, dtype=corner_type)
     visited = np.zeros(n_vertices, dtype=np.int64)
     if valence.all():  # no loose vertices (the usual case): every vertex walks, nothing gathered
         active = np.arange(n_vertices, dtype=np.int64)
         first = current = start
-        position = offsets[:-1].astype(corner_type)
+        # ring positions in intp (offsets' own type, copied: advanced in place): the ring scatter
+        # converts int32 indices piecewise (the walk 0.9x this way, measured)
+        position = offsets[:-1].copy()
     else:
         active = np.flatnonzero(valence > 0)
         first = current = np.take(start, active)
