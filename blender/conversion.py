@@ -61,6 +61,10 @@ from .mesh_data import mesh_corner_edges, mesh_edges, mesh_points, mesh_polygons
 # reference. Refinement computes in float64 either way (its exact Jacobian).
 PRECISIONS = (np.float32, np.float64)
 OPERATOR_DTYPE = np.float32   # the operators' (Convert, Update from Source: the same result for the same mesh)
+# The operators build the element maps beside the points (their latency: 0.89-0.92x at 327,680
+# triangles on two cores); the batch command does not (it runs files side by side, and keeps its
+# memory bound): core.dual_attributes.convert's ``parallel``.
+OPERATOR_OPTIONS = {"dtype": OPERATOR_DTYPE, "parallel": True}
 
 CUSTOM_NORMALS_WARNING = ("custom split normals are not kept (they belong to the old geometry); "
                           "the result is shaded by its own sharp edges and flat faces")
@@ -126,11 +130,12 @@ def read_source(mesh, topology_mesh=None, dtype=np.float64):
                       color_flags(mesh), record, warnings)
 
 
-def convert_source(source, direction, method, w, refine=0):
+def convert_source(source, direction, method, w, refine=0, parallel=False):
     """The core conversion of a :class:`SourceMesh` (a :class:`..core.dual_attributes.DualMesh`)."""
     return convert(source.polygon_mesh, direction, method, w, corner_edge=source.corner_edge,
                    vertex_groups=source.vertex_groups, stashed_groups=source.stashed_groups,
-                   shapes=None if source.shape_keys is None else source.shape_keys.co, refine=refine)
+                   shapes=None if source.shape_keys is None else source.shape_keys.co, refine=refine,
+                   parallel=parallel)
 
 
 def release_scratch(dual, source):
@@ -170,28 +175,30 @@ def build_result(name, dual, source):
     return result, warnings
 
 
-def simplex_from_mesh(mesh, name, method, w, refine=0, dtype=np.float64):
+def simplex_from_mesh(mesh, name, method, w, refine=0, dtype=np.float64, parallel=False):
     """Triangulation (quads and n-gons are triangulated first) -> new simplex mesh.
 
     ``refine``: iterations of the refined inverse (core.refine; 0: the paper's single pass).
     ``dtype``: np.float64 (default: the batch command and the paper's results) or np.float32
-    (the operators): see :data:`PRECISIONS`.
+    (the operators): see :data:`PRECISIONS`. ``parallel``: the element maps on a second thread
+    (the operators; the same result, see :func:`..core.dual_attributes.convert`).
     """
     check_not_empty(mesh)
     with triangulated_mesh(mesh) as (triangles, split):
         source = read_source(mesh, triangles, dtype)
-    dual = convert_source(source, TO_SIMPLEX, method, w, refine)
+    dual = convert_source(source, TO_SIMPLEX, method, w, refine, parallel)
     release_scratch(dual, source)
     result, warnings = build_result(name, dual, source)
     notes = [f"triangulated {split} non-triangle faces first"] if split else []
     return Conversion(result, notes + dual.notes, source.warnings + warnings)
 
 
-def triangles_from_mesh(mesh, name, method, w, refine=0, dtype=np.float64):
-    """Simplex mesh -> new triangulation. A mesh of triangles is refused as such. ``refine``, ``dtype`` as above."""
+def triangles_from_mesh(mesh, name, method, w, refine=0, dtype=np.float64, parallel=False):
+    """Simplex mesh -> new triangulation. A mesh of triangles is refused as such. ``refine``, ``dtype``,
+    ``parallel`` as above."""
     source = read_source(mesh, dtype=dtype)
     try:
-        dual = convert_source(source, TO_TRIANGLES, method, w, refine)
+        dual = convert_source(source, TO_TRIANGLES, method, w, refine, parallel)
     except MeshError as error:
         if (np.diff(source.polygon_mesh.face_offsets) == 3).all() and error.kind == "not_3_connected":
             raise MeshError("is_triangulation",

@@ -75,7 +75,7 @@ class Triangulation:
 
 
 def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W, corner_edge=None, refine=0,
-               tolerance=None):
+               tolerance=None, topology=None):
     """Triangulation -> simplex mesh (paper section 3).
 
     vertices: (n, 3) float; triangles: (m, 3) int, counter-clockwise, manifold. float32 vertices
@@ -86,13 +86,13 @@ def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W, corner_e
     refine: 0 (the paper's single pass) or at most this many iterations of
     :func:`.refine.refine_simplex`, making :func:`to_triangles` (default options) return the
     vertices; tolerance: stop once its RMS residual is this fraction of the diagonal.
+    topology: :func:`simplex_topology` of these arguments when the caller has it already.
     Raises :class:`MeshError` naming the problem and the offending elements.
     """
     check_method(method, w)
     F = np.asarray(triangles)
     V = np.asarray(vertices)
-    topology = DualTopology.from_triangles(F, n_vertices=V.shape[0] if V.ndim == 2 else None,
-                                           corner_edge=corner_edge)
+    topology = simplex_topology(V, F, corner_edge) if topology is None else topology
     # float32 vertices are solved in float32 (see simplex_points), except when refined: the
     # refinement's exact Jacobian is float64 (core.refine).
     V = check_points(V, int(F.max()) + 1, "vertices", keep_float32=not refine)
@@ -106,9 +106,21 @@ def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W, corner_e
                        topology.source_vertex, topology.dropped_vertices, topology)
 
 
+def simplex_topology(vertices, triangles, corner_edge=None):
+    """The :class:`.DualTopology` that :func:`to_simplex` builds for these arguments (validated)."""
+    V = np.asarray(vertices)
+    return DualTopology.from_triangles(np.asarray(triangles), n_vertices=V.shape[0] if V.ndim == 2 else None,
+                                       corner_edge=corner_edge)
+
+
+def triangulation_topology(points, corner_verts, face_offsets, lead_face=None, corner_edge=None):
+    """The :class:`.DualTopology` that :func:`to_triangles` builds for these arguments (validated)."""
+    return DualTopology.from_simplex(corner_verts, face_offsets, np.asarray(points).shape[0], lead_face, corner_edge)
+
+
 def to_triangles(points, corner_verts, face_offsets, lead_face=None,
                  method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN, corner_edge=None, refine=0,
-                 tolerance=None):
+                 tolerance=None, topology=None):
     """Simplex mesh -> triangulation (paper section 4).
 
     points: (S, 3) float (float32 computed in float32, as in :func:`to_simplex`); corner_verts (k,),
@@ -120,6 +132,7 @@ def to_triangles(points, corner_verts, face_offsets, lead_face=None,
     :func:`.refine.refine_triangulation`: the triangulation whose simplex mesh (this
     method and w) is closest to ``points`` in least squares; tolerance: stop once the RMS
     residual is this fraction of the diagonal. The triangles are the same either way.
+    topology: :func:`triangulation_topology` of these arguments when the caller has it already.
     Raises :class:`MeshError` naming the problem and the offending elements.
     """
     check_method(method, w)
@@ -127,7 +140,8 @@ def to_triangles(points, corner_verts, face_offsets, lead_face=None,
     P = P if P.dtype == np.float32 and not refine else P.astype(np.float64, copy=False)  # as in to_simplex
     if P.ndim != 2:
         raise MeshError("bad_points", f"expected (n, 3) points, got shape {P.shape}")
-    topology = DualTopology.from_simplex(corner_verts, face_offsets, P.shape[0], lead_face, corner_edge)
+    if topology is None:
+        topology = triangulation_topology(P, corner_verts, face_offsets, lead_face, corner_edge)
     if topology.dropped_vertices:  # loose points may hold anything: zero them (none: no (S, 3) copy)
         used = np.zeros(P.shape[0], dtype=bool)   # (the topology counts them: no (k,) scatter otherwise)
         used[topology.face_corner_verts] = True

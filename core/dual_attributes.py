@@ -65,12 +65,24 @@ from the triangle where it runs a -> b to the other one (or the midpoint), and b
 orientations survive too. Loose edges (in no face) have no dual and are dropped with a note.
 """
 
+import os
+import threading
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .attributes import Attribute, PolygonMesh, checked_attribute, default_values
-from .dual import TANGENT_PLANES, check_points, simplex_points, to_simplex, to_triangles, triangulation_points
+from .dual import (
+    TANGENT_PLANES,
+    check_method,
+    check_points,
+    simplex_points,
+    simplex_topology,
+    to_simplex,
+    to_triangles,
+    triangulation_points,
+    triangulation_topology,
+)
 from .dual_topology import DualTopology
 from .errors import MeshError, refuse_if
 from .simplex_geometry import simplex_attribute_values
@@ -315,8 +327,8 @@ def simplex_elements(topology, n_source_points, source_edges=None, source_corner
             position = (tri[:, 1][t] == face_of_slot).view(np.int8)
             position += (tri[:, 2][t] == face_of_slot).view(np.int8) * np.int8(2)
             del face_of_slot                                             # int8 and early frees: the peak
-        corner_source = t.astype(index_type)                             # a copy: t may be dual_cv itself
-        corner_source *= 3
+        # 3 t in one pass into a new array (t may be dual_cv itself), in the maps' type (3 t fits in it)
+        corner_source = np.multiply(t, 3, out=np.empty(K, index_type), dtype=index_type, casting="unsafe")
         corner_source += position
         del position
     # the edge of simplex corner (t_s at j) is the edge entering j in t_s (shared with t_(s+1)):
@@ -937,6 +949,44 @@ def conversion_attributes(elements, points=None):
             FACE_DUAL: Attribute("FACE", "INT", topology.source_vertex.astype(np.int32))}
 
 
+def second_core():
+    """Whether this process may run on more than one core (then :func:`in_background` uses a thread)."""
+    cores = os.sched_getaffinity(0) if hasattr(os, "sched_getaffinity") else range(os.cpu_count() or 1)
+    return len(cores) > 1
+
+
+def in_background(function, *args, parallel=True):
+    """``function(*args)`` on a second thread; returns a callable that waits for its result (and
+    raises what it raised). Without ``parallel`` or a second core, the call is made when the
+    result is asked for.
+
+    For the element maps beside the points of a conversion: independent numpy work whose big
+    gathers and scatters release the GIL, so the two overlap on two cores (convert TO_SIMPLEX
+    0.92x the time at 327,680 triangles, measured; Blender's Dual Mesh node uses every core too).
+    The caller asks for the result after its own work, so its own errors come first, as when the
+    two run one after the other; the results are the same either way (they share no writes).
+    """
+    if not (parallel and second_core()):
+        return lambda: function(*args)
+    outcome = {}
+
+    def run():
+        try:
+            outcome["value"] = function(*args)
+        except BaseException as error:   # handed to the caller, raised there
+            outcome["error"] = error
+
+    thread = threading.Thread(target=run, name="simplex_dual element maps", daemon=True)
+    thread.start()
+
+    def result():
+        thread.join()
+        if "error" in outcome:
+            raise outcome["error"]
+        return outcome["value"]
+    return result
+
+
 def shape_simplex_points(V, topology, method, w, refine):
     """A shape key's simplex positions: the conversion's own pass, refined as the mesh is."""
     if not refine:
@@ -956,7 +1006,7 @@ def shape_triangulation_points(P, topology, method, w, sharpen, refine):
 
 
 def convert(mesh, direction, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN, corner_edge=None,
-            vertex_groups=(), stashed_groups=(), shapes=None, refine=0):
+            vertex_groups=(), stashed_groups=(), shapes=None, refine=0, parallel=False):
     """Convert a :class:`.PolygonMesh` with everything it carries; returns a :class:`DualMesh`.
 
     direction: TO_SIMPLEX (every face a triangle) or TO_TRIANGLES. corner_edge: (k,) the edge
@@ -964,6 +1014,10 @@ def convert(mesh, direction, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT
     stashed_groups: see :func:`carry_attributes`. shapes: {name: (n, 3)} more positions of the
     same vertices (shape keys); each goes through the same method on the same topology, and
     the same ``refine`` iterations (:mod:`.refine`; 0 is the paper's single pass).
+    parallel: build the element maps on a second thread beside the points (:func:`in_background`;
+    the same result): the operators' latency. Off by default: the batch command converts files
+    side by side instead, and the overlap holds both stages' scratch at once (2 million
+    triangles: 990 instead of 881 MiB, over issue 12's 1 GB, benchmarks/large_file.py).
     Raises :class:`.MeshError` naming the problem and the offending elements.
     """
     points = np.asarray(mesh.points)
@@ -976,8 +1030,12 @@ def convert(mesh, direction, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT
         sizes = np.diff(np.asarray(mesh.face_offsets))
         refuse_if(sizes != 3, "not_triangles", "faces that are not triangles (triangulate them first)", "FACE")
         triangles = index_array(mesh.corner_verts).reshape(-1, 3)   # int32 stays int32: no (k,) copy
-        sm = to_simplex(points, triangles, method, w, corner_edge=corner_edge, refine=refine)
-        elements = dual_elements(sm.topology, TO_SIMPLEX, n, mesh.edges, corner_edge)
+        check_method(method, w)
+        topology = simplex_topology(points, triangles, corner_edge)
+        # the element maps need the topology only: built beside the points (see in_background)
+        maps = in_background(dual_elements, topology, TO_SIMPLEX, n, mesh.edges, corner_edge, parallel=parallel)
+        sm = to_simplex(points, triangles, method, w, corner_edge=corner_edge, refine=refine, topology=topology)
+        elements = maps()
         positions = (np.concatenate([sm.points, points[elements.loose_source]]) if elements.loose_source.size
                      else sm.points)   # no loose points: no copy (46 MiB at 2 million triangles)
         simplex_positions = sm.points   # (S, 3), a transposed (3, S) block: its rows need no copy
@@ -985,9 +1043,15 @@ def convert(mesh, direction, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT
         simplex_positions = None
         lead = attributes.get(LEAD_FACE)
         lead = None if lead is None or lead.domain != "POINT" else np.asarray(lead.values, dtype=np.int64)
+        check_method(method, w)
+        topology = maps = None
+        if points.ndim == 2:   # (else to_triangles refuses the points before any topology)
+            topology = triangulation_topology(points, mesh.corner_verts, mesh.face_offsets, lead, corner_edge)
+            maps = in_background(dual_elements, topology, TO_TRIANGLES, n, mesh.edges, corner_edge,
+                                 parallel=parallel)
         tm = to_triangles(points, mesh.corner_verts, mesh.face_offsets, lead, method, w, sharpen, corner_edge,
-                          refine=refine)
-        elements = dual_elements(tm.topology, TO_TRIANGLES, n, mesh.edges, corner_edge)
+                          refine=refine, topology=topology)
+        elements = maps() if maps else dual_elements(tm.topology, TO_TRIANGLES, n, mesh.edges, corner_edge)
         positions = (np.concatenate([tm.vertices, points[elements.loose_source]]) if elements.loose_source.size
                      else tm.vertices)   # no loose points: no copy
         slot = recorded_point_slots(attributes, elements)

@@ -16,7 +16,7 @@ remove the source, so it leaves Edit Mode and makes the result active in Object 
 
 import bpy
 
-from ..blender.conversion import CONVERTERS, OPERATOR_DTYPE, TO_SIMPLEX, TO_TRIANGLES
+from ..blender.conversion import CONVERTERS, OPERATOR_OPTIONS, TO_SIMPLEX, TO_TRIANGLES
 from ..blender.mesh_data import object_mesh, remove_mesh
 from ..blender.problems import remember_problem
 from ..blender.source_link import link_source
@@ -54,7 +54,7 @@ class ConvertOperator(ConversionOptions):
         # Blender's own float32 positions: computed in float32, within 1e-6 of the diagonal of the
         # float64 result beyond its float32 rounding (blender/conversion.py PRECISIONS); the batch
         # command keeps float64.
-        # Update from Source (operators/update.py) must convert with the same OPERATOR_DTYPE.
+        # Update from Source (operators/update.py) must convert with the same OPERATOR_OPTIONS.
         results = []
         try:
             for source in sources:
@@ -62,7 +62,7 @@ class ConvertOperator(ConversionOptions):
                 try:
                     name = f"{source.name} {RESULT_SUFFIX[self.direction]}"
                     results.append((source, convert(mesh, name, CORE_METHOD[self.method], self.w, self.refine,
-                                                           dtype=OPERATOR_DTYPE)))
+                                                           **OPERATOR_OPTIONS)))
                 except MeshError as error:
                     remember_problem(source, error)
                     hint = " Use Simplex ▸ Select Problems to see them." if error.indices.size else ""

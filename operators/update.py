@@ -14,7 +14,7 @@ the link itself. Auto Update (:mod:`..ui.live`) calls the same function from a t
 
 import bpy
 
-from ..blender.conversion import CONVERTERS, OPERATOR_DTYPE, TO_SIMPLEX
+from ..blender.conversion import CONVERTERS, OPERATOR_OPTIONS, TO_SIMPLEX
 from ..blender.mesh_data import remove_mesh
 from ..blender.problems import remember_problem
 from ..blender.source_link import is_linked, source_of
@@ -60,7 +60,7 @@ def update_result(result, depsgraph=None):
         depsgraph = bpy.context.evaluated_depsgraph_get()
     mesh, release = current_mesh(source, depsgraph, use_evaluated)
     try:
-        conversion = CONVERTERS[direction](mesh, result.data.name, method, w, refine, dtype=OPERATOR_DTYPE)
+        conversion = CONVERTERS[direction](mesh, result.data.name, method, w, refine, **OPERATOR_OPTIONS)
     except MeshError as error:
         remember_problem(source, error)
         raise
