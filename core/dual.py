@@ -75,7 +75,7 @@ class Triangulation:
 
 
 def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W, corner_edge=None, refine=0,
-               tolerance=None, topology=None):
+               tolerance=None, topology=None, planes=None):
     """Triangulation -> simplex mesh (paper section 3).
 
     vertices: (n, 3) float; triangles: (m, 3) int, counter-clockwise, manifold. float32 vertices
@@ -86,7 +86,9 @@ def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W, corner_e
     refine: 0 (the paper's single pass) or at most this many iterations of
     :func:`.refine.refine_simplex`, making :func:`to_triangles` (default options) return the
     vertices; tolerance: stop once its RMS residual is this fraction of the diagonal.
-    topology: :func:`simplex_topology` of these arguments when the caller has it already.
+    topology: :func:`simplex_topology` of these arguments when the caller has it already;
+    planes: :func:`.dual_geometry.plane_inputs` of these vertices and triangles likewise (used
+    only where they apply: tangent planes, no refinement, no loose vertex).
     Raises :class:`MeshError` naming the problem and the offending elements.
     """
     check_method(method, w)
@@ -97,7 +99,9 @@ def to_simplex(vertices, triangles, method=TANGENT_PLANES, w=DEFAULT_W, corner_e
     # refinement's exact Jacobian is float64 (core.refine).
     V = check_points(V, int(F.max()) + 1, "vertices", keep_float32=not refine)
     V = V[topology.source_vertex] if topology.dropped_vertices else V
-    P = simplex_points(V, topology, method, w)
+    if refine or topology.dropped_vertices or method != TANGENT_PLANES or planes is None or planes[2].dtype != V.dtype:
+        planes = None     # (loose vertices move the frame; refinement computes in float64)
+    P = simplex_points(V, topology, method, w, planes)
     if refine:
         P = refine_simplex(V, topology, P0=P, iterations=refine, tolerance=tolerance, method=method, w=w)[0]
     lead = np.full(topology.n_simplex_vertices, -1, dtype=np.int64)
@@ -120,7 +124,7 @@ def triangulation_topology(points, corner_verts, face_offsets, lead_face=None, c
 
 def to_triangles(points, corner_verts, face_offsets, lead_face=None,
                  method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN, corner_edge=None, refine=0,
-                 tolerance=None, topology=None):
+                 tolerance=None, topology=None, planes=None):
     """Simplex mesh -> triangulation (paper section 4).
 
     points: (S, 3) float (float32 computed in float32, as in :func:`to_simplex`); corner_verts (k,),

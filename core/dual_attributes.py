@@ -83,6 +83,7 @@ from .dual import (
     triangulation_points,
     triangulation_topology,
 )
+from .dual_geometry import plane_inputs
 from .dual_topology import DualTopology
 from .errors import MeshError, refuse_if
 from .simplex_geometry import simplex_attribute_values
@@ -955,10 +956,11 @@ def second_core():
     return len(cores) > 1
 
 
-def in_background(function, *args, parallel=True):
+def in_background(function, *args, parallel=True, quiet=False):
     """``function(*args)`` on a second thread; returns a callable that waits for its result (and
     raises what it raised). Without ``parallel`` or a second core, the call is made when the
-    result is asked for.
+    result is asked for. ``quiet``: numpy's floating-point warnings silenced there (work begun on
+    input not yet validated, e.g. NaN positions, which the caller then refuses itself).
 
     For the element maps beside the points of a conversion: independent numpy work whose big
     gathers and scatters release the GIL, so the two overlap on two cores (convert TO_SIMPLEX
@@ -967,12 +969,16 @@ def in_background(function, *args, parallel=True):
     two run one after the other; the results are the same either way (they share no writes).
     """
     if not (parallel and second_core()):
-        return lambda: function(*args)
+        return lambda: function(*args)   # (quiet or not: made where the caller validated its input)
     outcome = {}
 
     def run():
         try:
-            outcome["value"] = function(*args)
+            if quiet:
+                with np.errstate(all="ignore"):
+                    outcome["value"] = function(*args)
+            else:
+                outcome["value"] = function(*args)
         except BaseException as error:   # handed to the caller, raised there
             outcome["error"] = error
 
@@ -1031,10 +1037,15 @@ def convert(mesh, direction, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT
         refuse_if(sizes != 3, "not_triangles", "faces that are not triangles (triangulate them first)", "FACE")
         triangles = index_array(mesh.corner_verts).reshape(-1, 3)   # int32 stays int32: no (k,) copy
         check_method(method, w)
+        # The tangent planes' normals need the triangles only: computed beside the topology
+        # (which validates them first: an error of this work is raised only if the topology
+        # passes), then the element maps, which need the topology only, beside the points.
+        planes = (in_background(plane_inputs, points, triangles, parallel=parallel, quiet=True)
+                  if parallel and method == TANGENT_PLANES and not refine else None)
         topology = simplex_topology(points, triangles, corner_edge)
-        # the element maps need the topology only: built beside the points (see in_background)
         maps = in_background(dual_elements, topology, TO_SIMPLEX, n, mesh.edges, corner_edge, parallel=parallel)
-        sm = to_simplex(points, triangles, method, w, corner_edge=corner_edge, refine=refine, topology=topology)
+        sm = to_simplex(points, triangles, method, w, corner_edge=corner_edge, refine=refine, topology=topology,
+                        planes=None if planes is None or topology.dropped_vertices else planes())
         elements = maps()
         positions = (np.concatenate([sm.points, points[elements.loose_source]]) if elements.loose_source.size
                      else sm.points)   # no loose points: no copy (46 MiB at 2 million triangles)

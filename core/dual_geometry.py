@@ -41,16 +41,26 @@ def check_method(method, w):
         raise MeshError("bad_w", f"w must be a finite number >= 0, got {w!r}")
 
 
-def simplex_points(V, topology, method=TANGENT_PLANES, w=DEFAULT_W):
+def plane_inputs(V, triangles):
+    """(origin, scale, Vt, normals, area): what :func:`simplex_points` solves tangent planes from,
+    for vertices V (N, 3) every one of which is a corner of the validated ``triangles`` (m, 3):
+    :func:`.geometry.working_frame` and :func:`.geometry.vertex_normals`. Computed on its own, it
+    can run beside the topology (:func:`.dual_attributes.convert` with ``parallel``)."""
+    origin, scale, Vt = working_frame(np.asarray(V))
+    return (origin, scale, Vt, *vertex_normals(Vt, triangles, Vt.shape[1]))
+
+
+def simplex_points(V, topology, method=TANGENT_PLANES, w=DEFAULT_W, planes=None):
     """Positions (S, 3) of the simplex vertices dual to triangulation vertices V (N, 3).
 
     float32 V (Blender's positions) is computed in float32 around the mesh's center, scaled to
     unit size (:func:`.geometry.local_frame`), and gives float32; anything else gives float64.
-    Boundary corners are exact copies of their vertices either way.
+    Boundary corners are exact copies of their vertices either way. planes: :func:`plane_inputs`
+    of V and ``topology.triangles`` when the caller has them (tangent planes only).
     """
     check_method(method, w)
     V = np.asarray(V)
-    origin, scale, Vt = working_frame(V)
+    origin, scale, Vt = working_frame(V) if planes is None else planes[:3]
     P = np.empty((3, topology.n_simplex_vertices), Vt.dtype)
     P[:, topology.corner_vertex] = gather(Vt, topology.boundary_vertices)
     faces = ((topology.triangle_vertex, topology.triangles),
@@ -59,7 +69,7 @@ def simplex_points(V, topology, method=TANGENT_PLANES, w=DEFAULT_W):
         for target, face in faces:
             P[:, target] = gather(Vt, face.T).mean(axis=1)
     else:
-        normals, area = vertex_normals(Vt, topology.triangles, Vt.shape[1])
+        normals, area = vertex_normals(Vt, topology.triangles, Vt.shape[1]) if planes is None else planes[3:]
         for target, face in faces:
             if face.size:  # plane weights: the corners' incident areas (eq. 22)
                 corners = np.ascontiguousarray(face.T)

@@ -112,3 +112,48 @@ def test_in_background_hands_back_the_value_or_the_error_once_asked(monkeypatch)
         failing = in_background(lambda: 1 / 0)
         with pytest.raises(ZeroDivisionError):
             failing()
+
+
+def with_loose_vertex(mesh):
+    """``mesh`` with one more vertex that no triangle uses (the topology drops it: the frame moves)."""
+    points = np.concatenate([mesh.points, mesh.points[:1] + 5.0])
+    attributes = dict(mesh.attributes)
+    attributes["weight"] = Attribute("POINT", "FLOAT", np.append(attributes["weight"].values, np.float32(0.5)))
+    return PolygonMesh(points, mesh.corner_verts, mesh.face_offsets, mesh.edges, attributes)
+
+
+@pytest.mark.parametrize("method, refine", [("tangent_planes", 0), ("tangent_planes", 1), ("center_of_mass", 0)])
+@pytest.mark.parametrize("loose", [False, True])
+def test_normals_beside_the_topology_give_the_sequential_simplex_mesh(method, refine, loose, monkeypatch):
+    """The tangent planes' inputs computed beside the topology are used only where they are the
+    sequential ones (no loose vertex, no refinement, tangent planes): the same mesh every way."""
+    from simplex_dual.core import dual_geometry
+
+    monkeypatch.setattr(dual_attributes, "second_core", lambda: True)
+    mesh, corner_edge = triangle_mesh("torus")
+    mesh = with_loose_vertex(mesh) if loose else mesh
+    calls = []
+    normals = dual_geometry.vertex_normals
+    monkeypatch.setattr(dual_geometry, "vertex_normals", lambda *args: calls.append(1) or normals(*args))
+    threaded = convert(mesh, TO_SIMPLEX, method, corner_edge=corner_edge, refine=refine, parallel=True)
+    used = method == "tangent_planes" and not refine and not loose
+    # computed once when the early normals are used; begun early, then computed again where not
+    expected = 1 if used else 2 if (method == "tangent_planes" and not refine) else None
+    if expected is not None:
+        assert len(calls) == expected
+    sequential = convert(mesh, TO_SIMPLEX, method, corner_edge=corner_edge, refine=refine)
+    assert_same_dual(threaded, sequential)
+
+
+def test_normals_begun_on_nan_points_warn_nothing_and_the_points_are_refused(monkeypatch):
+    import warnings
+
+    monkeypatch.setattr(dual_attributes, "second_core", lambda: True)
+    mesh, corner_edge = triangle_mesh("sphere")
+    mesh.points[3] = np.nan
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        with pytest.raises(MeshError) as error:
+            convert(mesh, TO_SIMPLEX, corner_edge=corner_edge, parallel=True)
+    assert error.value.kind == "non_finite" and 3 in error.value.indices.tolist()
+    assert not [w for w in caught if issubclass(w.category, RuntimeWarning)]
