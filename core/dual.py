@@ -124,7 +124,7 @@ def triangulation_topology(points, corner_verts, face_offsets, lead_face=None, c
 
 def to_triangles(points, corner_verts, face_offsets, lead_face=None,
                  method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN, corner_edge=None, refine=0,
-                 tolerance=None, topology=None, planes=None):
+                 tolerance=None, topology=None, face_inputs=None):
     """Simplex mesh -> triangulation (paper section 4).
 
     points: (S, 3) float (float32 computed in float32, as in :func:`to_simplex`); corner_verts (k,),
@@ -136,7 +136,9 @@ def to_triangles(points, corner_verts, face_offsets, lead_face=None,
     :func:`.refine.refine_triangulation`: the triangulation whose simplex mesh (this
     method and w) is closest to ``points`` in least squares; tolerance: stop once the RMS
     residual is this fraction of the diagonal. The triangles are the same either way.
-    topology: :func:`triangulation_topology` of these arguments when the caller has it already.
+    topology: :func:`triangulation_topology` of these arguments when the caller has it already;
+    face_inputs: :func:`.dual_geometry.closed_face_inputs` of these points and faces likewise
+    (used only where they apply: float32, no loose point, no refinement).
     Raises :class:`MeshError` naming the problem and the offending elements.
     """
     check_method(method, w)
@@ -151,7 +153,9 @@ def to_triangles(points, corner_verts, face_offsets, lead_face=None,
         used[topology.face_corner_verts] = True
         P = np.where(used[:, None], P, 0.0)
     P = check_points(P, P.shape[0], "points", keep_float32=True)
-    V = triangulation_points(P, topology, method, w, sharpen)
+    if refine or topology.dropped_vertices or face_inputs is None or face_inputs[2].dtype != P.dtype:
+        face_inputs = None     # (loose points are zeroed first; refinement computes in float64)
+    V = triangulation_points(P, topology, method, w, sharpen, face_inputs)
     if refine:
         V = refine_triangulation(P, topology, V0=V, iterations=refine, tolerance=tolerance, method=method, w=w,
                                  sharpen=sharpen)[0]

@@ -83,7 +83,7 @@ from .dual import (
     triangulation_points,
     triangulation_topology,
 )
-from .dual_geometry import plane_inputs
+from .dual_geometry import closed_face_inputs, plane_inputs
 from .dual_topology import DualTopology
 from .errors import MeshError, refuse_if
 from .simplex_geometry import simplex_attribute_values
@@ -956,33 +956,40 @@ def second_core():
     return len(cores) > 1
 
 
-def in_background(function, *args, parallel=True, quiet=False):
+def in_background(function, *args, parallel=True, optional=False):
     """``function(*args)`` on a second thread; returns a callable that waits for its result (and
     raises what it raised). Without ``parallel`` or a second core, the call is made when the
-    result is asked for. ``quiet``: numpy's floating-point warnings silenced there (work begun on
-    input not yet validated, e.g. NaN positions, which the caller then refuses itself).
+    result is asked for.
 
-    For the element maps beside the points of a conversion: independent numpy work whose big
-    gathers and scatters release the GIL, so the two overlap on two cores (convert TO_SIMPLEX
-    0.92x the time at 327,680 triangles, measured; Blender's Dual Mesh node uses every core too).
-    The caller asks for the result after its own work, so its own errors come first, as when the
-    two run one after the other; the results are the same either way (they share no writes).
+    For independent numpy work beside a conversion's own: the element maps beside the points,
+    the tangent planes' inputs beside the topology. Their big gathers and scatters release the
+    GIL, so the two overlap on two cores (0.68x the operators' time at 327,680 triangles with
+    the rest of issue 13, measured; Blender's Dual Mesh node uses every core too). The caller asks
+    for the result after its own work, so its own errors come first, as when the two run one
+    after the other; the results are the same either way (they share no writes).
+    ``optional``: a head start on input the caller has not validated yet; numpy's warnings are
+    silenced there and an error gives None (the caller then computes it itself).
     """
+    def call():
+        if not optional:
+            return function(*args)
+        try:
+            with np.errstate(all="ignore"):
+                return function(*args)
+        except Exception:    # the caller's own validation says what is wrong, in its own order
+            return None
+
     if not (parallel and second_core()):
-        return lambda: function(*args)   # (quiet or not: made where the caller validated its input)
+        return call
     outcome = {}
 
     def run():
         try:
-            if quiet:
-                with np.errstate(all="ignore"):
-                    outcome["value"] = function(*args)
-            else:
-                outcome["value"] = function(*args)
+            outcome["value"] = call()
         except BaseException as error:   # handed to the caller, raised there
             outcome["error"] = error
 
-    thread = threading.Thread(target=run, name="simplex_dual element maps", daemon=True)
+    thread = threading.Thread(target=run, name="simplex_dual conversion", daemon=True)
     thread.start()
 
     def result():
@@ -1040,7 +1047,7 @@ def convert(mesh, direction, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT
         # The tangent planes' normals need the triangles only: computed beside the topology
         # (which validates them first: an error of this work is raised only if the topology
         # passes), then the element maps, which need the topology only, beside the points.
-        planes = (in_background(plane_inputs, points, triangles, parallel=parallel, quiet=True)
+        planes = (in_background(plane_inputs, points, triangles, parallel=parallel, optional=True)
                   if parallel and method == TANGENT_PLANES and not refine else None)
         topology = simplex_topology(points, triangles, corner_edge)
         maps = in_background(dual_elements, topology, TO_SIMPLEX, n, mesh.edges, corner_edge, parallel=parallel)
@@ -1055,13 +1062,19 @@ def convert(mesh, direction, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT
         lead = attributes.get(LEAD_FACE)
         lead = None if lead is None or lead.domain != "POINT" else np.asarray(lead.values, dtype=np.int64)
         check_method(method, w)
-        topology = maps = None
+        topology = maps = face_inputs = None
         if points.ndim == 2:   # (else to_triangles refuses the points before any topology)
+            # what the faces alone give the solve (closed_face_inputs) beside the topology, then the
+            # element maps beside the points
+            if parallel and method == TANGENT_PLANES and sharpen and not refine and points.dtype == np.float32:
+                face_inputs = in_background(closed_face_inputs, points, mesh.corner_verts, mesh.face_offsets,
+                                            parallel=parallel, optional=True)
             topology = triangulation_topology(points, mesh.corner_verts, mesh.face_offsets, lead, corner_edge)
             maps = in_background(dual_elements, topology, TO_TRIANGLES, n, mesh.edges, corner_edge,
                                  parallel=parallel)
         tm = to_triangles(points, mesh.corner_verts, mesh.face_offsets, lead, method, w, sharpen, corner_edge,
-                          refine=refine, topology=topology)
+                          refine=refine, topology=topology,
+                          face_inputs=None if face_inputs is None or topology.dropped_vertices else face_inputs())
         elements = maps() if maps else dual_elements(tm.topology, TO_TRIANGLES, n, mesh.edges, corner_edge)
         positions = (np.concatenate([tm.vertices, points[elements.loose_source]]) if elements.loose_source.size
                      else tm.vertices)   # no loose points: no copy

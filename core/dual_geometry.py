@@ -126,7 +126,11 @@ def face_run(faces):
 
 def face_groups(topology, faces):
     """Split ``faces`` by size: [(faces of size L, (L, f_L) intp corner vertex ids), …] (ascending L)."""
-    offsets, cv = topology.face_offsets, topology.face_corner_verts
+    return polygon_groups(topology.face_corner_verts, topology.face_offsets, faces)
+
+
+def polygon_groups(cv, offsets, faces):
+    """:func:`face_groups` of the polygons (cv (k,), offsets (f+1,)), validated."""
     every = faces.size == offsets.size - 1 and bool((faces == np.arange(faces.size)).all())   # all, in order
     sizes = np.diff(offsets) if every else offsets[faces + 1] - offsets[faces]
     groups = []
@@ -190,33 +194,58 @@ def neighbour_means(values, sums, faces, corners):
     return 0.5 * (mean_sum - (values[:, faces] if isinstance(faces, slice) else gather(values, faces)))
 
 
-def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN):
+def closed_face_inputs(P, corner_verts, face_offsets):
+    """What :func:`triangulation_points` gathers from the faces alone on its float32 path (closed,
+    sharpened tangent planes: the operators'): (origin, scale, Pt, groups, corner positions,
+    centroids), for float32 points P (S, 3) of validated polygons over them with no boundary.
+    Computed on its own, it can run beside the topology (:func:`.dual_attributes.convert` with
+    ``parallel``): then on input not yet validated, so None unless the faces are well-formed
+    (offsets from 0 to the corner count, at least 3 corners each, ids in range): nothing is
+    sized from unchecked numbers."""
+    P, cv, offsets = np.asarray(P), np.asarray(corner_verts), np.asarray(face_offsets)
+    if (P.dtype != np.float32 or P.ndim != 2 or offsets.ndim != 1 or offsets.size < 2 or offsets[0] != 0
+            or offsets[-1] != cv.size or cv.size == 0 or np.diff(offsets).min() < 3
+            or cv.min() < 0 or cv.max() >= P.shape[0]):
+        return None
+    origin, scale, Pt = working_frame(P)
+    groups = polygon_groups(cv, offsets, np.arange(len(offsets) - 1))
+    corner_positions = [gather(Pt, corners) for _, corners in groups]      # (3, L, f) each
+    centroid = np.empty((3, len(face_offsets) - 1), Pt.dtype)
+    for (faces, _), positions in zip(groups, corner_positions):
+        centroid[:, face_run(faces)] = positions.mean(axis=1)          # as face_centroids: the same sums
+    return origin, scale, Pt, groups, corner_positions, centroid
+
+
+def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT_SHARPEN, face_inputs=None):
     """Positions (N, 3) of the triangulation vertices dual to simplex points P (S, 3).
 
     ``sharpen`` (tangent planes only) undoes the cycle's tangential smoothing, see
     :func:`.tangent_planes.tangential_sharpening`; 0 gives the paper's method.
     Precision as :func:`simplex_points`: float32 P is computed in float32 around its center,
     scaled to unit size, and gives float32; boundary vertices are exact copies of their corners.
+    face_inputs: :func:`closed_face_inputs` of P and the topology's faces when the caller has them
+    (used only where they apply: float32, closed, sharpened tangent planes).
     """
     check_method(method, w)
     P = np.asarray(P)
-    origin, scale, Pt = working_frame(P)
     interior = topology.interior_vertices
-    groups = face_groups(topology, interior)
-    every_face = groups if interior.size == topology.n_vertices else None
+    closed = interior.size == topology.n_vertices
     # float32, closed, sharpened tangent planes (the operators' path): the corner positions are
     # gathered once for the centroids and kept for the solve, 0.97x the time at 327,680 points
     # (their gather was 2.9 ms) for 3 x 4 bytes per corner (47 MiB at 1.3 million points, under
     # the float64 path's peak, where it would be twice that and is not done)
-    keep_corners = Pt.dtype == np.float32 and every_face is not None and method != CENTER_OF_MASS and sharpen
-    corner_positions = [None] * len(groups)
-    targets = [face_run(faces) for faces, _ in groups]   # a run of faces: slices, no scatter
+    keep_corners = P.dtype == np.float32 and closed and method != CENTER_OF_MASS and sharpen
     if keep_corners:
-        corner_positions = [gather(Pt, corners) for _, corners in groups]      # (3, L, f) each
-        centroid = np.empty((3, topology.n_vertices), Pt.dtype)
-        for target, positions in zip(targets, corner_positions):
-            centroid[:, target] = positions.mean(axis=1)          # as face_centroids: the same sums
+        origin, scale, Pt, groups, corner_positions, centroid = (
+            closed_face_inputs(P, topology.face_corner_verts, topology.face_offsets) if face_inputs is None
+            else face_inputs)
+        targets = [face_run(members) for members, _ in groups]   # a run of faces: slices, no scatter
     else:
+        origin, scale, Pt = working_frame(P)
+        groups = face_groups(topology, interior)
+        corner_positions = [None] * len(groups)
+        targets = [face_run(members) for members, _ in groups]
+        every_face = groups if closed else None
         centroid = face_centroids(Pt, topology, every_face) if method == CENTER_OF_MASS or sharpen else None
     V = centroid if method == CENTER_OF_MASS else np.empty((3, topology.n_vertices), Pt.dtype)
     V[:, topology.boundary_vertices] = gather(Pt, topology.corner_vertex)  # borders stay where they are

@@ -157,3 +157,39 @@ def test_normals_begun_on_nan_points_warn_nothing_and_the_points_are_refused(mon
             convert(mesh, TO_SIMPLEX, corner_edge=corner_edge, parallel=True)
     assert error.value.kind == "non_finite" and 3 in error.value.indices.tolist()
     assert not [w for w in caught if issubclass(w.category, RuntimeWarning)]
+
+
+def test_optional_work_gives_none_for_an_error_and_warns_nothing(monkeypatch):
+    for threads in (True, False):
+        monkeypatch.setattr(dual_attributes, "second_core", lambda threads=threads: threads)
+        assert in_background(lambda: 1 / 0, optional=True)() is None
+        assert np.isnan(in_background(lambda: np.float32(0) / np.float32(0), optional=True)())
+
+
+@pytest.mark.parametrize("name", sorted(MESHES))
+@pytest.mark.parametrize("sharpen", [0.0, 2.0 / 3.0])
+def test_face_inputs_beside_the_topology_give_the_sequential_triangulation(name, sharpen, monkeypatch):
+    """The way back's face inputs (closed_face_inputs) begun beside the topology are used only on
+    the float32 path of closed, sharpened tangent planes, and give the sequential triangulation."""
+    from simplex_dual.core import dual_geometry
+
+    monkeypatch.setattr(dual_attributes, "second_core", lambda: True)
+    mesh, corner_edge = simplex_mesh(name)
+    calls = []
+    inputs = dual_geometry.closed_face_inputs
+    monkeypatch.setattr(dual_attributes, "closed_face_inputs", lambda *args: calls.append(1) or inputs(*args))
+    threaded = convert(mesh, TO_TRIANGLES, sharpen=sharpen, corner_edge=corner_edge, parallel=True)
+    assert len(calls) == (1 if sharpen else 0)
+    assert_same_dual(threaded, convert(mesh, TO_TRIANGLES, sharpen=sharpen, corner_edge=corner_edge))
+
+
+def test_face_inputs_refuse_what_they_cannot_size():
+    from simplex_dual.core.dual_geometry import closed_face_inputs
+
+    points = np.zeros((4, 3), np.float32)
+    good = (np.array([0, 1, 2, 1, 2, 3]), np.array([0, 3, 6]))
+    assert closed_face_inputs(points, *good) is not None
+    for cv, offsets in [(good[0], np.array([0, 3, 10 ** 12])), (good[0], np.array([0, 2, 6])),
+                        (np.array([0, 1, 2, 1, 2, 9]), good[1]), (good[0], np.array([1, 3, 6]))]:
+        assert closed_face_inputs(points, cv, offsets) is None
+    assert closed_face_inputs(points.astype(np.float64), *good) is None
