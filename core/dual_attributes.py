@@ -926,8 +926,9 @@ class DualMesh:
     notes: list
 
 
-def conversion_attributes(elements, points=None):
-    """The conversion's own attributes of the dual (:data:`CONVERSION_ATTRIBUTES`)."""
+def conversion_attributes(elements, points=None, simplex_values=None):
+    """The conversion's own attributes of the dual (:data:`CONVERSION_ATTRIBUTES`); simplex_values:
+    :func:`.simplex_geometry.simplex_attribute_values` of ``points`` when the caller has them."""
     topology, P = elements.topology, elements.n_points
     point_dual = elements.point_source.astype(np.int32)
     point_dual[elements.loose_points] = elements.loose_source
@@ -942,7 +943,8 @@ def conversion_attributes(elements, points=None):
     role[elements.loose_points] = ROLE_LOOSE
     lead = np.full(P, -1, dtype=np.int32)
     lead[:T] = topology.lead_face
-    angle, metric, radius = simplex_attribute_values(points[:S], topology.neighbours, P)  # float32, 0 where none
+    angle, metric, radius = (simplex_attribute_values(points[:S], topology.neighbours, P) if simplex_values is None
+                             else simplex_values)  # float32, 0 where none
     return {LEAD_FACE: Attribute("POINT", "INT", lead), POINT_DUAL: Attribute("POINT", "INT", point_dual),
             ROLE: Attribute("POINT", "INT", role), ANGLE: Attribute("POINT", "FLOAT", angle),
             METRIC: Attribute("POINT", "FLOAT_VECTOR", metric),
@@ -1054,11 +1056,14 @@ def convert(mesh, direction, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT
         sm = to_simplex(points, triangles, method, w, corner_edge=corner_edge, refine=refine, topology=topology,
                         planes=None if planes is None or topology.dropped_vertices else planes())
         elements = maps()
+        # the simplex angle, metric and radius need the points only: beside the shapes and the carry
+        simplex_values = in_background(simplex_attribute_values, sm.points, topology.neighbours, elements.n_points,
+                                       parallel=parallel)
         positions = (np.concatenate([sm.points, points[elements.loose_source]]) if elements.loose_source.size
                      else sm.points)   # no loose points: no copy (46 MiB at 2 million triangles)
         simplex_positions = sm.points   # (S, 3), a transposed (3, S) block: its rows need no copy
     elif direction == TO_TRIANGLES:
-        simplex_positions = None
+        simplex_positions = simplex_values = None
         lead = attributes.get(LEAD_FACE)
         lead = None if lead is None or lead.domain != "POINT" else np.asarray(lead.values, dtype=np.int64)
         check_method(method, w)
@@ -1105,7 +1110,8 @@ def convert(mesh, direction, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT
             dual_shapes[name] = dual if slot is None else np.take(dual, np.argsort(slot), axis=0)
 
     carried = carry_attributes(attributes, elements, vertex_groups, stashed_groups)
-    own = conversion_attributes(elements, positions if simplex_positions is None else simplex_positions)
+    own = conversion_attributes(elements, positions if simplex_positions is None else simplex_positions,
+                                None if simplex_values is None else simplex_values())
     dual_attributes = dict(own)
     dual_attributes.update((k, v) for k, v in carried.attributes.items() if k not in own)
     notes = list(carried.notes)
