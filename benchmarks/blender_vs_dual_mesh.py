@@ -26,7 +26,7 @@ import numpy as np  # noqa: E402
 from extension import install_extension  # noqa: E402
 from timing import median_seconds  # noqa: E402
 
-REPEATS = 9
+REPEATS = 15
 
 
 def dual_mesh_node_group():
