@@ -15,7 +15,6 @@ import pytest
 
 from simplex_dual.core import distance_summary, face_offsets_of_triangles, measurement, nearest, round_trip, surface_distance
 from simplex_dual.core.generators import icosphere, torus_grid
-from simplex_dual.core.geometry import cross, dot
 from simplex_dual.core.nearest import CorrespondingSurface, normals_and_altitudes, triangle_table
 
 
@@ -40,36 +39,25 @@ def brute_force(surface):
     return query
 
 
-def plain_table(points, triangles):
-    """triangle_table as it was first written: every triangle at once, rows concatenated."""
-    a, b, c = (np.ascontiguousarray(points[triangles[:, k]].T) for k in range(3))
-    e0, e1 = b - a, c - a
-    normal = cross(e0, e1)
-    length = np.sqrt(dot(normal, normal))
-    d00, d01, d11 = dot(e0, e0), dot(e0, e1), dot(e1, e1)
-    det = d00 * d11 - d01 * d01
-    with np.errstate(divide="ignore"):
-        inverse = np.where(length > 0, 1.0 / np.where(det > 0, det, 1.0), 0.0)
-    return np.concatenate([a, e0, e1, normal / np.where(length > 0, length, np.inf), [d00, d01, d11, inverse]])
-
-
 def test_the_tables_a_block_at_a_time_are_the_tables_at_once(monkeypatch):
     V, F = torus_grid(9, 13)
     V = V * (1 + 0.1 * np.sin(5 * V[:, :1]))
     F = np.concatenate([F, [[0, 0, 1], [2, 2, 2]]])                        # degenerate ones too
+    W = V * 1.001
+    monkeypatch.setattr(nearest, "TABLE_BLOCK", 1 << 15)                   # this mesh in one block
+    whole_table, whole_search = triangle_table(V, F), CorrespondingSurface(W, F, V)
     monkeypatch.setattr(nearest, "TABLE_BLOCK", 7)                         # blocks of 7 triangles, a ragged last
     table = triangle_table(V, F)
-    np.testing.assert_array_equal(table, plain_table(V, F))
+    np.testing.assert_array_equal(table, whole_table)
+    assert table.shape == (16, len(F))
     normals, altitudes = normals_and_altitudes(V, F)
     np.testing.assert_array_equal(normals, table[9:12])
     assert altitudes[-2:].tolist() == [0.0, 0.0] and (altitudes[:-2] > 0).all()
     assert triangle_table(V.astype(np.float32), F).dtype == np.float32     # the points' precision, as before
-    # The search's table and trust, built block by block, are the plain ones.
-    W = V * 1.001
+    # The search's table and trust, built block by block, are the ones built at once.
     search = CorrespondingSurface(W, F, V)
-    np.testing.assert_array_equal(search.table, plain_table(W, F))
-    monkeypatch.setattr(nearest, "TABLE_BLOCK", 1 << 15)
-    np.testing.assert_array_equal(CorrespondingSurface(W, F, V).altitude, search.altitude)
+    np.testing.assert_array_equal(search.table, whole_search.table)
+    np.testing.assert_array_equal(search.altitude, whole_search.altitude)
 
 
 def test_nearest_among_is_the_nearest_single_candidate():
