@@ -61,9 +61,9 @@ from .mesh_data import mesh_corner_edges, mesh_edges, mesh_points, mesh_polygons
 # reference. Refinement computes in float64 either way (its exact Jacobian).
 PRECISIONS = (np.float32, np.float64)
 OPERATOR_DTYPE = np.float32   # the operators' (Convert, Update from Source: the same result for the same mesh)
-# The operators build the element maps beside the points (their latency: 0.89-0.92x at 327,680
-# triangles on two cores); the batch command does not (it runs files side by side, and keeps its
-# memory bound): core.dual_attributes.convert's ``parallel``.
+# The operators run independent stages on a second thread (their latency: 0.81x each way at
+# 327,680 triangles on two cores); the batch command does not (it runs files side by side, and
+# keeps its memory bound): core.dual_attributes.convert's ``parallel``.
 OPERATOR_OPTIONS = {"dtype": OPERATOR_DTYPE, "parallel": True}
 
 CUSTOM_NORMALS_WARNING = ("custom split normals are not kept (they belong to the old geometry); "
@@ -180,7 +180,7 @@ def simplex_from_mesh(mesh, name, method, w, refine=0, dtype=np.float64, paralle
 
     ``refine``: iterations of the refined inverse (core.refine; 0: the paper's single pass).
     ``dtype``: np.float64 (default: the batch command and the paper's results) or np.float32
-    (the operators): see :data:`PRECISIONS`. ``parallel``: the element maps on a second thread
+    (the operators): see :data:`PRECISIONS`. ``parallel``: independent stages on a second thread
     (the operators; the same result, see :func:`..core.dual_attributes.convert`).
     """
     check_not_empty(mesh)

@@ -71,28 +71,40 @@ def blender_face_offsets(mesh):
 
 
 def face_offsets_layout_known():
-    """Whether Blender holds face offsets as :func:`blender_face_offsets` reads them (probed once)."""
+    """Whether Blender holds face offsets as :func:`blender_face_offsets` reads them (probed once).
+
+    The probe adds and removes a mesh of its own, which Blender refuses in some contexts (a
+    panel's ``draw``): then the answer is no for now, and the probe runs again on the next call.
+    """
     if not _FACE_OFFSETS_LAYOUT:
-        probe = bpy.data.meshes.new("simplex_dual_probe")
         try:
-            probe.vertices.add(4)
-            probe.loops.add(7)
-            probe.polygons.add(2)
-            first = probe.polygons[0].as_pointer()
-            verdict = probe.polygons[1].as_pointer() - first == 4
-            if verdict:
-                view = np.ctypeslib.as_array((ctypes.c_int32 * 3).from_address(first))
-                verdict = view[2] == 7
-                if verdict:
-                    view[:2] = (0, 3)
-                    starts, totals = np.empty(2, np.int32), np.empty(2, np.int32)
-                    probe.polygons.foreach_get("loop_start", starts)
-                    probe.polygons.foreach_get("loop_total", totals)
-                    verdict = starts.tolist() == [0, 3] and totals.tolist() == [3, 4]
-        finally:
-            bpy.data.meshes.remove(probe)
-        _FACE_OFFSETS_LAYOUT.append(bool(verdict))
+            verdict = probe_face_offsets()
+        except Exception:     # e.g. "writing to ID classes in this context is not allowed"
+            return False
+        _FACE_OFFSETS_LAYOUT.append(verdict)
     return _FACE_OFFSETS_LAYOUT[0]
+
+
+def probe_face_offsets():
+    """Write two faces' offsets through the view of a new 2-face mesh and read them back through RNA."""
+    probe = bpy.data.meshes.new("simplex_dual_probe")
+    try:
+        probe.vertices.add(4)
+        probe.loops.add(7)
+        probe.polygons.add(2)
+        first = probe.polygons[0].as_pointer()
+        if probe.polygons[1].as_pointer() - first != 4:
+            return False
+        view = np.ctypeslib.as_array((ctypes.c_int32 * 3).from_address(first))
+        if view[2] != 7:
+            return False
+        view[:2] = (0, 3)
+        starts, totals = np.empty(2, np.int32), np.empty(2, np.int32)
+        probe.polygons.foreach_get("loop_start", starts)
+        probe.polygons.foreach_get("loop_total", totals)
+        return starts.tolist() == [0, 3] and totals.tolist() == [3, 4]
+    finally:
+        bpy.data.meshes.remove(probe)
 
 
 def mesh_corner_edges(mesh, dtype=np.int64):

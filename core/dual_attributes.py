@@ -1029,10 +1029,11 @@ def convert(mesh, direction, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT
     stashed_groups: see :func:`carry_attributes`. shapes: {name: (n, 3)} more positions of the
     same vertices (shape keys); each goes through the same method on the same topology, and
     the same ``refine`` iterations (:mod:`.refine`; 0 is the paper's single pass).
-    parallel: build the element maps on a second thread beside the points (:func:`in_background`;
-    the same result): the operators' latency. Off by default: the batch command converts files
-    side by side instead, and the overlap holds both stages' scratch at once (2 million
-    triangles: 990 instead of 881 MiB, over issue 12's 1 GB, benchmarks/large_file.py).
+    parallel: run independent stages on a second thread (:func:`in_background`; the same result):
+    the tangent planes' inputs beside the topology, the element maps beside the points, the
+    simplex quantities beside the attribute carry. The operators' latency; off by default: the
+    batch command converts files side by side instead, and the overlap holds two stages' scratch
+    at once (2 million triangles: 990 instead of 881 MiB, over issue 12's 1 GB, benchmarks/large_file.py).
     Raises :class:`.MeshError` naming the problem and the offending elements.
     """
     points = np.asarray(mesh.points)

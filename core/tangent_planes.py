@@ -96,57 +96,44 @@ def solve_faces(points, normals, alpha, w, kappa_range, neighbour_means=None, sh
     input once instead of building (3, L, f) temporaries.
     """
     L = points.shape[1]
-    n = normals
-    # Stacked (3, L, f) / (L, f) passes: one numpy call per quantity instead of one per component
-    # and corner (about 60 calls per block instead of 200: 0.7x the time at 327,680 triangles,
-    # measured). The sums over 3 components or L corners run along a leading axis, which numpy
-    # adds one row after the other, as the per-row sums did: the results are bit-identical.
+    dims, corners = range(3), range(L)
     if points.dtype == np.float32:
         # Relative to the first corner: differences of a face's nearby float32 coordinates are
         # exact (Sterbenz), so p_i - c errs by ulp(edge), not ulp(|p|). The sagittas (p_i - c) . n_i
         # cancel in eq. 19's kappa; with the plain centroid a noisy face's float32 kappa erred by
         # 1e-3 and its point by 1e-6 of the diagonal (tests/core/test_float32_path.py).
-        offset = points[:, 1:] - points[:, :1]                                  # p_i - p_0, i > 0
-        mean_offset = offset.sum(axis=1)
-        mean_offset *= points.dtype.type(1.0 / L)
-        c = points[:, 0] + mean_offset
-        d = np.empty_like(points)                                               # p_i - c
-        np.negative(mean_offset, out=d[:, 0])
-        np.subtract(offset, mean_offset[:, None], out=d[:, 1:])
-        del offset
+        offset = [[points[k, i] - points[k, 0] for i in corners[1:]] for k in dims]   # p_i - p_0, i > 0
+        mean_offset = [total(offset[k]) * (1.0 / L) for k in dims]
+        c = [points[k, 0] + mean_offset[k] for k in dims]
+        d = [[-mean_offset[k]] + [o - mean_offset[k] for o in offset[k]] for k in dims]   # p_i - c
     else:
-        c = points.sum(axis=1) * (1.0 / L)
-        d = points - c[:, None]                                                 # p_i - c
-    o = (d * n).sum(axis=0)                                                     # (L, f): (p_i - c) . n_i
-    del d
-    dq = (o * n).sum(axis=1)                                                    # eq. 15: q_bar - c
-    dq *= w * 3.0 / L
-    along = (dq[:, None] * n).sum(axis=0)                                       # (L, f): dq . n_i
-    weighted_residual = along - o
-    weighted_residual *= alpha                                                  # alpha_i A_i . q_bar
+        c = [total(points[k, i] for i in corners) * (1.0 / L) for k in dims]
+        d = [[points[k, i] - c[k] for i in corners] for k in dims]              # p_i - c
+    n = normals
+    o = [d[0][i] * n[0, i] + d[1][i] * n[1, i] + d[2][i] * n[2, i] for i in corners]
+    wL = w * 3.0 / L
+    dq = [wL * total(o[i] * n[k, i] for i in corners) for k in dims]            # eq. 15: q_bar - c
+    along = [dq[0] * n[0, i] + dq[1] * n[1, i] + dq[2] * n[2, i] for i in corners]
+    weighted_residual = [alpha[i] * (along[i] - o[i]) for i in corners]         # alpha_i A_i . q_bar
     # T . dq with T of eq. 20 (sum of weighted residuals times normals) is sum_i residual_i (n_i . dq).
-    weighted_residual *= along
-    T_dq = weighted_residual.sum(axis=0)
-    del along, weighted_residual
-    dq2 = (dq * dq).sum(axis=0)
+    T_dq = total(weighted_residual[i] * along[i] for i in corners)
+    dq2 = dq[0] * dq[0] + dq[1] * dq[1] + dq[2] * dq[2]
     with np.errstate(divide="ignore", invalid="ignore"):
         kappa = -T_dq / dq2                                                     # L * eq. 19
     kappa = np.clip(np.where(dq2 > 0, kappa, 1.0), *kappa_range)
-    an = alpha * n                                                              # (3, L, f): alpha_i n_i
-    g = (an * o).sum(axis=1)                                                    # (3, f)
+    an = [[alpha[i] * n[k, i] for i in corners] for k in dims]
+    g = [total(an[k][i] * o[i] for i in corners) for k in dims]
     if neighbour_means is not None:
-        face_normal = normalize(an.sum(axis=1))
-        shift = tangential_sharpening(c, face_normal, neighbour_means, sharpen)
-        shift *= kappa
-        g += shift
-    # the six entries of sum_i alpha_i n_i n_i^T: rows 0 (00 01 02), 1 (11 12), 2 (22)
-    row0, row1, row2 = (an[0] * n).sum(axis=1), (an[1] * n[1:]).sum(axis=1), (an[2] * n[2]).sum(axis=0)
-    row0[0] += kappa
-    row1[0] += kappa
-    row2 += kappa
-    x = solve_spd3((row0[0], row0[1], row0[2], row1[0], row1[1], row2), g)
-    out = np.empty((3, c.shape[1]), c.dtype) if out is None else out
-    for k in range(3):
+        face_normal = normalize(np.stack([total(an[k]) for k in dims]))
+        shift = tangential_sharpening(np.stack(c), face_normal, neighbour_means, sharpen)
+        g = [g[k] + kappa * shift[k] for k in dims]
+    M = [total(an[a][i] * n[b, i] for i in corners) for a, b in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))]
+    M[0] += kappa
+    M[3] += kappa
+    M[5] += kappa
+    x = solve_spd3(M, g)
+    out = np.empty((3, c[0].size), c[0].dtype) if out is None else out
+    for k in dims:
         np.add(c[k], x[k], out=out[k])
     return out
 

@@ -109,3 +109,20 @@ def test_a_conversion_through_the_view_gives_blenders_derived_faces(scene, known
             bpy.data.meshes.remove(result)
     finally:
         bpy.data.meshes.remove(source)
+
+
+def test_a_probe_refused_by_its_context_answers_no_and_runs_again(scene, installed, monkeypatch):
+    """Blender refuses new meshes in some contexts (a panel's draw): the probe then says no for now,
+    remembers nothing, and the next call probes again."""
+    mesh_data = installed.blender.mesh_data
+    monkeypatch.setattr(mesh_data, "_FACE_OFFSETS_LAYOUT", [])
+
+    def refused():
+        raise AttributeError("Writing to ID classes in this context is not allowed")
+
+    monkeypatch.setattr(mesh_data, "probe_face_offsets", refused)
+    assert mesh_data.face_offsets_layout_known() is False
+    assert mesh_data._FACE_OFFSETS_LAYOUT == []
+    monkeypatch.undo()
+    monkeypatch.setattr(mesh_data, "_FACE_OFFSETS_LAYOUT", [])
+    assert mesh_data.face_offsets_layout_known() is True and mesh_data._FACE_OFFSETS_LAYOUT == [True]

@@ -153,3 +153,26 @@ def test_simplex_attribute_metric_rows_are_the_float32_rounding_of_the_geometry(
     np.testing.assert_allclose(angle[:-2][rows], exact.angle[rows].astype(np.float32), rtol=0, atol=2e-6)
     assert not metric[:-2][~rows].any() and not metric[-2:].any()
     assert np.allclose(metric[:-2][rows].sum(axis=1), 1.0, atol=1e-5)
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("corners", [3, 8, 10, 17])
+def test_a_lone_face_is_solved_as_in_a_block_of_two(dtype, corners):
+    """A solve block of one face (a mesh's only vertex of some valence) gives, bit for bit, what
+    the same face gives beside another: numpy sums a one-wide array's axis pairwise from 8 terms
+    on, so sums over the corners must not be numpy's own (a plausible bug: the stacked solve)."""
+    from simplex_dual.core.tangent_planes import solve_faces
+
+    rng = np.random.default_rng(corners)
+    points = (rng.normal(size=(3, corners, 1)) + 3.0).astype(dtype)
+    normals = rng.normal(size=(3, corners, 1))
+    normals = (normals / np.linalg.norm(normals, axis=0)).astype(dtype)
+    alpha = rng.random((corners, 1)).astype(dtype)
+    alpha /= alpha.sum(axis=0)
+    means = rng.normal(size=(3, 1)).astype(dtype)
+    for neighbour_means in (None, means):
+        twice = None if neighbour_means is None else np.repeat(neighbour_means, 2, axis=1)
+        lone = solve_faces(points, normals, alpha, 1 / 6, (0.5, 2.0), neighbour_means)
+        paired = solve_faces(np.repeat(points, 2, axis=2), np.repeat(normals, 2, axis=2), np.repeat(alpha, 2, axis=1),
+                             1 / 6, (0.5, 2.0), twice)
+        np.testing.assert_array_equal(lone[:, 0], paired[:, 0])
