@@ -491,7 +491,12 @@ def vertex_rings(corner_verts, he, n_vertices):
     start[vertex[chain_starts]] = chain_starts        # an open one starts at its boundary
     del vertex
 
-    ring = np.empty(k, dtype=corner_type)
+    # No walk of a true ring outlasts the largest valence; twins that disagree with the faces (a
+    # caller's corner edges off by a corner) can lead one round a cycle that never comes back to
+    # its start: such walks stop there, unfinished (refused below), their last steps written past
+    # the k slots into a margin instead of out of bounds.
+    longest = int(valence.max()) if k else 0
+    ring = np.empty(k + longest + 1, dtype=corner_type)
     visited = np.zeros(n_vertices, dtype=np.int64)
     if valence.all():  # no loose vertices (the usual case): every vertex walks, nothing gathered
         active = np.arange(n_vertices, dtype=np.int64)
@@ -506,7 +511,7 @@ def vertex_rings(corner_verts, he, n_vertices):
     ring[position] = current
     closed = chain_starts.size == 0        # then no walk meets a boundary (-1): one compare per step
     step = 1
-    while active.size:
+    while active.size and step <= longest:
         following = np.take(successor, current)
         going = following != first
         if not closed:
@@ -522,5 +527,5 @@ def vertex_rings(corner_verts, he, n_vertices):
         step += 1
     refuse_if(visited != valence, "non_manifold_vertices",
               "vertices where separate fans of faces meet", "VERT")
-    return VertexRings(ring, offsets, valence, is_boundary)
+    return VertexRings(ring[:k], offsets, valence, is_boundary)
 

@@ -176,3 +176,26 @@ def test_a_lone_face_is_solved_as_in_a_block_of_two(dtype, corners):
         paired = solve_faces(np.repeat(points, 2, axis=2), np.repeat(normals, 2, axis=2), np.repeat(alpha, 2, axis=1),
                              1 / 6, (0.5, 2.0), twice)
         np.testing.assert_array_equal(lone[:, 0], paired[:, 0])
+
+
+def test_offsets_that_disagree_with_the_corner_edges_are_refused_not_a_traceback():
+    """Face offsets moved by a corner under a caller's corner edges: the twins pair corners of
+    other vertices, and a ring walk went round a cycle past the ring's end (an IndexError, found in
+    review). Every such shift is now a MeshError."""
+    from simplex_dual.core import dual_attributes
+    from simplex_dual.core.attributes import PolygonMesh
+
+    V, F = icosphere(2)
+    cv = F.ravel().astype(np.int64)
+    offsets = np.arange(0, cv.size + 1, 3)
+    edges, corner_edge = sorted_edges(cv, offsets, len(V))
+    dual = dual_attributes.convert(PolygonMesh(V, cv, offsets, edges), dual_attributes.TO_SIMPLEX,
+                                   corner_edge=corner_edge)
+    mesh = dual.mesh
+    for face in (123, 1, 40, 77, len(mesh.face_offsets) - 2):
+        for shift in (-1, 1):
+            moved = np.array(mesh.face_offsets, copy=True)
+            moved[face] += shift
+            with pytest.raises(MeshError):
+                dual_attributes.convert(PolygonMesh(mesh.points, mesh.corner_verts, moved, mesh.edges),
+                                        dual_attributes.TO_TRIANGLES, corner_edge=dual.corner_edge)
