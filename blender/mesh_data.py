@@ -66,8 +66,13 @@ def blender_face_offsets(mesh):
     first = mesh.polygons[0].as_pointer()
     if mesh.polygons[1].as_pointer() - first != 4:
         return None
-    view = np.ctypeslib.as_array((ctypes.c_int32 * (f + 1)).from_address(first))
+    view = int32_view(first, f + 1)
     return view if view[f] == len(mesh.loops) else None
+
+
+def int32_view(address, count):
+    """A writable numpy view of ``count`` int32 at ``address`` (memory Blender owns)."""
+    return np.ctypeslib.as_array((ctypes.c_int32 * count).from_address(address))
 
 
 def face_offsets_layout_known():
@@ -95,7 +100,7 @@ def probe_face_offsets():
         first = probe.polygons[0].as_pointer()
         if probe.polygons[1].as_pointer() - first != 4:
             return False
-        view = np.ctypeslib.as_array((ctypes.c_int32 * 3).from_address(first))
+        view = int32_view(first, 3)
         if view[2] != 7:
             return False
         view[:2] = (0, 3)

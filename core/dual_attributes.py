@@ -1081,7 +1081,7 @@ def convert(mesh, direction, method=TANGENT_PLANES, w=DEFAULT_W, sharpen=DEFAULT
         tm = to_triangles(points, mesh.corner_verts, mesh.face_offsets, lead, method, w, sharpen, corner_edge,
                           refine=refine, topology=topology,
                           face_inputs=None if face_inputs is None or topology.dropped_vertices else face_inputs())
-        elements = maps() if maps else dual_elements(tm.topology, TO_TRIANGLES, n, mesh.edges, corner_edge)
+        elements = maps()   # (points.ndim != 2 was refused by to_triangles: maps is set here)
         positions = (np.concatenate([tm.vertices, points[elements.loose_source]]) if elements.loose_source.size
                      else tm.vertices)   # no loose points: no copy
         slot = recorded_point_slots(attributes, elements)

@@ -239,14 +239,13 @@ def triangulation_points(P, topology, method=TANGENT_PLANES, w=DEFAULT_W, sharpe
         origin, scale, Pt, groups, corner_positions, centroid = (
             closed_face_inputs(P, topology.face_corner_verts, topology.face_offsets) if face_inputs is None
             else face_inputs)
-        targets = [face_run(members) for members, _ in groups]   # a run of faces: slices, no scatter
     else:
         origin, scale, Pt = working_frame(P)
         groups = face_groups(topology, interior)
         corner_positions = [None] * len(groups)
-        targets = [face_run(members) for members, _ in groups]
         every_face = groups if closed else None
         centroid = face_centroids(Pt, topology, every_face) if method == CENTER_OF_MASS or sharpen else None
+    targets = [face_run(members) for members, _ in groups]   # a run of faces: slices, no scatter
     V = centroid if method == CENTER_OF_MASS else np.empty((3, topology.n_vertices), Pt.dtype)
     V[:, topology.boundary_vertices] = gather(Pt, topology.corner_vertex)  # borders stay where they are
     if method != CENTER_OF_MASS:
